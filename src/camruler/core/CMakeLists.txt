@@ -1,0 +1,1 @@
+camruler_module(core DEPS opencv_core opencv_imgproc opencv_calib3d)

@@ -1,0 +1,147 @@
+// Synthetic scenes with exact ground truth: a pinhole camera (optionally with lens distortion)
+// looking at a textured table plane with a reference sheet, flat objects and boxes on it.
+//
+// World frame: the table is the plane z = 0, z points up (towards the camera), units mm.
+// The sheet frame: origin at sheet corner 0, x along the sheet's short side (0..short_mm),
+// y along its long side (0..long_mm), on z = 0. Sheet corners are numbered 0:(0,0) 1:(short,0)
+// 2:(short,long) 3:(0,long) in the sheet frame.
+//
+//   auto spec = camruler::synth::random_scene(camruler::synth::RandomSceneOptions{}, 42);
+//   camruler::synth::RenderedScene scene = camruler::synth::render_scene(spec);
+//   // scene.bgr is the photo, scene.truth what a perfect measurement would report.
+//
+// Designed for extension: stereo scenes render the same SceneSpec from two cameras; work-plane
+// scenes replace the sheet texture with a checkerboard (SheetPlacement::pattern).
+#pragma once
+
+#include "camruler/core/reference_spec.h"
+#include "camruler/core/shape_metrics.h"
+
+#include <opencv2/core.hpp>
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace camruler::synth {
+
+// Pinhole camera. cam_from_world maps world points (mm) into the camera frame (x right, y down,
+// z forward). distortion: OpenCV order k1 k2 p1 p2 k3 (zeros: none).
+struct PinholeCamera {
+  int width = 1600;
+  int height = 1200;
+  double fx = 1400, fy = 1400, cx = 800, cy = 600;
+  cv::Vec<double, 5> distortion{0, 0, 0, 0, 0};
+  cv::Matx33d rotation_cam_from_world = cv::Matx33d::eye();
+  cv::Vec3d translation_cam_from_world{0, 0, 500};
+
+  cv::Matx33d intrinsics() const { return {fx, 0, cx, 0, fy, cy, 0, 0, 1}; }
+  // Projects a world point to distorted pixel coordinates; nullopt if behind the camera.
+  std::optional<cv::Point2d> project(const cv::Point3d& point_in_world) const;
+  cv::Point3d center_in_world() const;
+};
+
+// Places the camera at `eye_in_world` looking at `target_in_world`, rolled by roll_rad about the
+// optical axis.
+PinholeCamera look_at(const cv::Point3d& eye_in_world, const cv::Point3d& target_in_world,
+                      double roll_rad, double f_px, int width, int height);
+
+enum class Lighting { kControlled, kDaylight, kDim, kFlash, kMixed };
+const char* lighting_name(Lighting lighting);
+std::optional<Lighting> parse_lighting(const std::string& name);
+inline constexpr Lighting kAllLightings[] = {Lighting::kControlled, Lighting::kDaylight,
+                                             Lighting::kDim, Lighting::kFlash, Lighting::kMixed};
+
+enum class SheetPattern { kPlainPaper, kCheckerboard };
+
+// A reference on the table: its world pose (corner 0 position, direction of its x axis).
+struct SheetPlacement {
+  ReferenceSpec spec;              // rectangle or disc (disc: corner_in_world is its centre)
+  cv::Point2d corner_in_world{0, 0};
+  double yaw_rad = 0;              // angle of the sheet's x axis from the world x axis
+  SheetPattern pattern = SheetPattern::kPlainPaper;
+  int board_cols = 9, board_rows = 7;  // checkerboard squares when pattern is kCheckerboard
+  double square_mm = 25;
+  cv::Vec3d paper_bgr{235, 238, 240};  // 0..255 albedo
+
+  cv::Point2d world_from_sheet(const cv::Point2d& point_in_sheet) const;
+  cv::Point2d sheet_from_world(const cv::Point2d& point_in_world) const;
+};
+
+// A flat object (card, coin, washer, paper cut-out) lying on the table: a polygon in world mm,
+// thickness_mm above the plane (its top face is what the camera sees).
+struct FlatObject {
+  std::string kind;  // "rectangle", "disc", "ellipse", "triangle", "polygon"
+  std::vector<cv::Point2d> outline_in_world;
+  double thickness_mm = 0.3;
+  cv::Vec3d bgr{40, 40, 40};
+};
+
+// A box standing on the table: footprint length x width centred at center_in_world, rotated
+// by yaw_rad, height_mm tall.
+struct BoxObject {
+  std::string kind = "box";
+  cv::Point2d center_in_world{0, 0};
+  double yaw_rad = 0;
+  double length_mm = 60, width_mm = 40, height_mm = 30;
+  cv::Vec3d bgr{60, 90, 160};
+};
+
+struct SceneSpec {
+  PinholeCamera camera;
+  std::vector<SheetPlacement> sheets;  // usually one; zero or two for bad-input tests
+  std::vector<FlatObject> flat_objects;
+  std::vector<BoxObject> boxes;
+  Lighting lighting = Lighting::kControlled;
+  bool light_table = false;     // table nearly as bright as the paper
+  uint64_t texture_seed = 1;    // table wood/cloth texture
+  double noise_sigma = 2.0;     // sensor noise, 0..255 levels
+  double blur_sigma_px = 0.6;   // optics blur
+  int jpeg_quality = 92;        // 0: no JPEG round trip
+  int supersample = 2;          // anti-aliasing: rays per pixel along each axis
+  cv::Vec3d light_dir_in_world{0.3, -0.2, 1.0};  // towards the main light (shadows of boxes)
+};
+
+struct RandomSceneOptions {
+  int width = 1600, height = 1200;
+  double min_tilt_deg = 0, max_tilt_deg = 10;  // camera axis from straight down
+  std::optional<Lighting> lighting;             // nullopt: drawn at random
+  ReferenceSpec reference;                       // default a4
+  int min_flat_objects = 2, max_flat_objects = 5;
+  int max_boxes = 0;
+  bool allow_overhang = false;   // objects crossing the sheet's edge
+  bool allow_distortion = false;
+  bool allow_light_table = false;
+};
+
+// A random but valid scene: the whole sheet in view with a margin, objects not overlapping.
+SceneSpec random_scene(const RandomSceneOptions& options, uint64_t seed);
+
+struct ObjectTruth {
+  std::string kind;
+  ShapeMetrics metrics;        // footprint metrics in the sheet frame (mm)
+  double height_mm = 0;        // 0 for flat objects
+  cv::Point2d center_in_image; // projection of the footprint centroid (px)
+  cv::Point2d center_in_sheet; // footprint centroid in the sheet frame (mm)
+  bool overhangs_sheet = false;
+  bool fully_visible = true;   // whole object inside the image
+};
+
+struct SceneTruth {
+  std::vector<std::array<cv::Point2d, 4>> sheet_corners_in_image;  // per sheet, corners 0..3 (px)
+  std::vector<ObjectTruth> objects;
+  double tilt_deg = 0;         // camera axis from straight down
+  std::string lighting;
+  cv::Matx33d intrinsics;
+};
+
+struct RenderedScene {
+  cv::Mat bgr;  // CV_8UC3
+  SceneTruth truth;
+};
+
+RenderedScene render_scene(const SceneSpec& spec);
+
+}  // namespace camruler::synth
