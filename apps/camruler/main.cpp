@@ -34,8 +34,21 @@ int main(int argc, char** argv) {
   std::sort(commands.begin(), commands.end(),
             [](const Command& a, const Command& b) { return a.name < b.name; });
   std::map<CLI::App*, RunFn> runners;
+  // A name with a space ("stereo calibrate") is a subcommand of a group ("stereo").
+  std::map<std::string, CLI::App*> groups;
   for (const Command& command : commands) {
-    CLI::App* sub = app.add_subcommand(command.name, command.description);
+    CLI::App* parent = &app;
+    std::string leaf = command.name;
+    if (auto space = command.name.find(' '); space != std::string::npos) {
+      const std::string group = command.name.substr(0, space);
+      leaf = command.name.substr(space + 1);
+      if (!groups.count(group)) {
+        groups[group] = app.add_subcommand(group, group + " commands (see --help)");
+        groups[group]->require_subcommand(1);
+      }
+      parent = groups[group];
+    }
+    CLI::App* sub = parent->add_subcommand(leaf, command.description);
     runners[sub] = command.setup(*sub);
   }
   try {

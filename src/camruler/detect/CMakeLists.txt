@@ -1,0 +1,1 @@
+camruler_module(detect DEPS camruler::core opencv_dnn)
