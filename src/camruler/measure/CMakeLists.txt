@@ -1,0 +1,1 @@
+camruler_module(measure DEPS camruler::core)

@@ -1,0 +1,80 @@
+// The measurement pipeline of `camruler measure`: find the reference, find the objects, measure
+// them on the reference plane. Pure: takes a decoded image, returns a report; no files, no
+// printing. The CLI, the web server and the evaluation all call measure_image().
+//
+//   MeasureOptions options;                 // A4, plane method
+//   MeasureReport report = measure_image(bgr, options);
+//   if (report.ok()) for (const ObjectMeasurement& o : report.objects) use(o.metrics.length_mm);
+#pragma once
+
+#include "camruler/core/reference_spec.h"
+#include "camruler/core/shape_metrics.h"
+#include "camruler/measure/sheet_detector.h"
+
+#include <opencv2/core.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace camruler::detect {
+class Detector;
+}
+
+namespace camruler::measure {
+
+enum class MeasureMethod {
+  kPlane,  // default: perspective-correct, outlines mapped through the sheet homography
+  kBbox,   // the A4 paper: axis-aligned boxes, per-axis Rx = W/W_p, Ry = H/H_p, Eq. 1 diagonal
+};
+const char* method_name(MeasureMethod method);
+
+struct MeasureOptions {
+  ReferenceSpec reference;                 // default A4
+  MeasureMethod method = MeasureMethod::kPlane;
+  double min_confidence = 0.60;            // reference gate
+  std::optional<double> object_height_mm;  // corrects the footprint of objects with height
+  std::optional<double> focal_px;          // e.g. from EXIF; else estimated from the sheet
+  double min_object_area_mm2 = 15.0;       // smaller blobs are ignored as dirt
+  // Optional detector (not owned): when set, its boxes seed the object regions and a two-class
+  // model may find the sheet; nullptr: model-free segmentation.
+  detect::Detector* detector = nullptr;
+  std::vector<std::string> reference_class_names{"A4_Sheet", "a4", "a4_sheet", "sheet", "paper"};
+};
+
+struct ObjectMeasurement {
+  int id = 0;                              // 1-based, in reading order
+  std::string label = "object";            // detector class name when a detector found it
+  ShapeMetrics metrics;                    // in the reference plane, mm (sheet frame)
+  double uncertainty_mm = 0;               // 1-sigma estimate of length/width error
+  std::vector<cv::Point2d> contour_in_image;  // px
+  std::vector<cv::Point2d> outline_in_sheet;  // mm
+  cv::Rect2d bbox_in_image;                // px
+  cv::Point2d center_in_image;             // px
+  cv::Point2d center_in_sheet;             // mm
+  bool overhangs_sheet = false;            // crosses the reference's edge
+  bool has_height = false;                 // looks three-dimensional (shadow / shaded sides)
+  bool height_corrected = false;           // footprint corrected with object_height_mm
+  bool touches_image_border = false;       // may be cut off: dimensions are a lower bound
+  double score = 1.0;                      // detector confidence, 1 for model-free
+};
+
+enum class MeasureFailure { kNone, kNoReference, kLowConfidence, kMultipleReferences,
+                            kPartialReference, kInvalidOptions };
+
+struct MeasureReport {
+  MeasureFailure failure = MeasureFailure::kNone;
+  std::string message;                     // a sentence for the user when it failed
+  MeasureMethod method = MeasureMethod::kPlane;
+  ReferenceSpec reference;
+  std::optional<SheetDetection> sheet;     // the reference found (also on low confidence)
+  std::vector<ObjectMeasurement> objects;
+  std::vector<std::string> notes;          // e.g. "disc reference: scale only"
+  cv::Size image_size;
+  double mm_per_px_at_center = 0;          // local scale at the sheet centre
+  bool ok() const { return failure == MeasureFailure::kNone; }
+};
+
+MeasureReport measure_image(const cv::Mat& bgr, const MeasureOptions& options);
+
+}  // namespace camruler::measure
