@@ -13,7 +13,7 @@ struct Detection {
   cv::Rect2d box_in_image;  // x, y, width, height in original image pixels
   int class_id = 0;
   std::string class_name;
-  float score = 0;          // confidence in [0, 1]
+  float score = 0;  // confidence in [0, 1]
 };
 
 class Detector {

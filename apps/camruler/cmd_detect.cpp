@@ -1,0 +1,178 @@
+// `camruler detect IMAGE... --model FILE`: runs a YOLOv8/YOLO11 detect export on photos and prints
+// (or writes as JSON, or draws) the detections in original image pixels.
+#include "command.h"
+#include "exit_codes.h"
+
+#include "camruler/detect/yolo_detector.h"
+#include "camruler/io/image_loader.h"
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+namespace camruler::app {
+namespace {
+
+struct DetectArgs {
+  std::vector<std::string> images;
+  std::string model;
+  int imgsz = 0;
+  float conf = 0.25f;
+  float iou = 0.7f;
+  std::vector<std::string> class_conf;  // NAME=VALUE
+  bool agnostic = false;
+  int max_det = 300;
+  int threads = 0;
+  int batch = 1;
+  std::string json;      // file, or "-" for stdout
+  std::string annotate;  // folder for annotated copies
+};
+
+double round1(double v) {
+  return std::round(v * 10) / 10;
+}
+
+nlohmann::json detection_json(const detect::Detection& d) {
+  const cv::Rect2d& b = d.box_in_image;
+  return {{"class", d.class_name},
+          {"class_id", d.class_id},
+          {"score", std::round(d.score * 1000) / 1000},
+          {"xyxy", {round1(b.x), round1(b.y), round1(b.x + b.width), round1(b.y + b.height)}}};
+}
+
+cv::Mat annotated(const cv::Mat& bgr, const std::vector<detect::Detection>& found) {
+  cv::Mat out = bgr.clone();
+  const int thickness = std::max(1, int(std::lround(std::max(out.cols, out.rows) / 400.0)));
+  for (const auto& d : found) {
+    const cv::Scalar color((d.class_id * 67) % 256, (d.class_id * 151 + 80) % 256,
+                           (d.class_id * 37 + 160) % 256);
+    cv::rectangle(out, cv::Rect(d.box_in_image), color, thickness);
+    std::ostringstream label;
+    label << d.class_name << " " << std::fixed << std::setprecision(2) << d.score;
+    cv::putText(out, label.str(),
+                cv::Point(int(d.box_in_image.x), std::max(12, int(d.box_in_image.y) - 4)),
+                cv::FONT_HERSHEY_SIMPLEX, 0.5 * thickness, color, thickness);
+  }
+  return out;
+}
+
+int run_detect(const DetectArgs& a) {
+  detect::YoloOptions options;
+  options.model_path = a.model;
+  options.input_size = a.imgsz;
+  options.conf_threshold = a.conf;
+  options.iou_threshold = a.iou;
+  options.agnostic_nms = a.agnostic;
+  options.max_detections = a.max_det;
+  options.threads = a.threads;
+  options.max_batch = a.batch;
+  for (const std::string& gate : a.class_conf) {
+    const auto eq = gate.rfind('=');
+    try {
+      if (eq == std::string::npos || eq == 0) throw std::invalid_argument(gate);
+      options.class_conf[gate.substr(0, eq)] = std::stof(gate.substr(eq + 1));
+    } catch (const std::exception&) {
+      std::cerr << "camruler detect: --class-conf takes NAME=VALUE (e.g. A4_Sheet=0.6), not '"
+                << gate << "'.\n";
+      return kExitUsage;
+    }
+  }
+  std::string error;
+  auto detector = detect::YoloDetector::create(options, &error);
+  if (!detector) {
+    std::cerr << "camruler detect: " << error << ".\n";
+    return error.find("must be") != std::string::npos ? kExitUsage : kExitModel;
+  }
+  if (!a.annotate.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(a.annotate, ec);
+    if (ec) {
+      std::cerr << "camruler detect: cannot create the folder '" << a.annotate << "'.\n";
+      return kExitOutput;
+    }
+  }
+  nlohmann::json report = {{"model", a.model},
+                           {"input", detector->input_size()},
+                           {"conf", a.conf},
+                           {"iou", a.iou},
+                           {"images", nlohmann::json::array()}};
+  int failed = 0;
+  const bool json_stdout = a.json == "-";
+  for (const std::string& path : a.images) {
+    auto loaded = io::load_image(path);
+    if (auto* e = std::get_if<io::LoadError>(&loaded)) {
+      std::cerr << "camruler detect: " << e->message << "\n";
+      ++failed;
+      continue;
+    }
+    const cv::Mat& bgr = std::get<cv::Mat>(loaded);
+    const auto found = detector->detect(bgr);
+    nlohmann::json entry = {{"image", path},
+                            {"image_size_wh", {bgr.cols, bgr.rows}},
+                            {"detections", nlohmann::json::array()}};
+    for (const auto& d : found) entry["detections"].push_back(detection_json(d));
+    if (!json_stdout) {
+      std::cout << path << ": " << found.size() << " detection" << (found.size() == 1 ? "" : "s")
+                << "\n";
+      for (const auto& d : found) {
+        const cv::Rect2d& b = d.box_in_image;
+        std::cout << std::fixed << std::setprecision(1) << "  " << std::left << std::setw(14)
+                  << d.class_name << std::setprecision(3) << d.score << std::setprecision(1)
+                  << "  x1 " << b.x << "  y1 " << b.y << "  x2 " << b.x + b.width << "  y2 "
+                  << b.y + b.height << "\n";
+      }
+    }
+    if (!a.annotate.empty()) {
+      const auto out = std::filesystem::path(a.annotate) /
+                       (std::filesystem::path(path).stem().string() + ".detect.jpg");
+      if (!cv::imwrite(out.string(), annotated(bgr, found))) {
+        std::cerr << "camruler detect: cannot write '" << out.string() << "'.\n";
+        return kExitOutput;
+      }
+    }
+    report["images"].push_back(std::move(entry));
+  }
+  if (json_stdout) {
+    std::cout << report.dump(1) << "\n";
+  } else if (!a.json.empty()) {
+    std::ofstream out(a.json);
+    out << report.dump(1) << "\n";
+    if (!out) {
+      std::cerr << "camruler detect: cannot write '" << a.json << "'.\n";
+      return kExitOutput;
+    }
+  }
+  if (failed == int(a.images.size())) return kExitInput;
+  return failed ? kExitPartial : kExitOk;
+}
+
+RunFn setup_detect(CLI::App& sub) {
+  auto a = std::make_shared<DetectArgs>();
+  sub.add_option("images", a->images, "Photos to run the detector on")->required();
+  sub.add_option("--model", a->model, "YOLOv8/YOLO11 detect export (.onnx)")->required();
+  sub.add_option("--imgsz", a->imgsz,
+                 "Network input side in px, a multiple of 32 (default: the model's own)");
+  sub.add_option("--conf", a->conf, "Confidence threshold (default 0.25)");
+  sub.add_option("--iou", a->iou, "NMS IoU threshold (default 0.7)");
+  sub.add_option("--class-conf", a->class_conf,
+                 "Per-class confidence gate NAME=VALUE, replacing --conf for that class");
+  sub.add_flag("--agnostic", a->agnostic, "Class-agnostic NMS");
+  sub.add_option("--max-det", a->max_det, "At most this many detections per image (300)");
+  sub.add_option("--threads", a->threads, "OpenCV worker threads (default: all cores)");
+  sub.add_option("--batch", a->batch, "Images per forward pass (default 1)");
+  sub.add_option("--json", a->json, "Write the detections as JSON to this file ('-': stdout)");
+  sub.add_option("--annotate", a->annotate, "Write a copy of each image with boxes to this folder");
+  return [a] { return run_detect(*a); };
+}
+
+const bool registered = register_command(
+    {"detect", "Detect objects in photos with a YOLOv8/YOLO11 ONNX model", &setup_detect});
+
+}  // namespace
+}  // namespace camruler::app

@@ -1,0 +1,33 @@
+// Reading an Ultralytics YOLO ONNX export and rewriting its graph so that OpenCV >= 4.6 can run
+// it at any input size (see yolo_detector.h for the routes). No OpenCV and no protobuf types in
+// this interface: bytes in, bytes and a plain description out.
+#pragma once
+
+#include "camruler/detect/yolo_detector.h"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace camruler::detect {
+
+struct PreparedYoloGraph {
+  YoloModelInfo info;   // metadata, route, and the input size chosen
+  int input_width = 0;  // network input, px
+  int input_height = 0;
+  int num_classes = 0;
+  std::vector<uint8_t> onnx;  // the rewritten model, ready for cv::dnn::readNetFromONNX
+};
+
+// Parses the model (bytes of an .onnx file), checks that it is a YOLOv8/YOLO11 detect export and
+// rewrites it for the requested square input side (0: the model's own size). On failure returns
+// nullopt with *error set to one sentence.
+std::optional<PreparedYoloGraph> prepare_yolo_graph(const std::vector<uint8_t>& model,
+                                                    int input_size, std::string* error);
+
+// Ultralytics writes metadata_props "names" as a Python dict literal: {0: 'person', 1: "it's"}.
+// The names by id (ids must be 0..n-1), or nullopt when the text is not such a literal.
+std::optional<std::vector<std::string>> parse_names_literal(const std::string& text);
+
+}  // namespace camruler::detect
