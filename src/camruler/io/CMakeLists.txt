@@ -1,2 +1,9 @@
-camruler_module(io DEPS camruler::core opencv_imgcodecs nlohmann_json::nlohmann_json)
+# The I/O edge may use every layer below it (whichever exist).
+set(io_deps camruler::core opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
+foreach(layer synth detect track measure stereo plane)
+  if(TARGET camruler_${layer})
+    list(APPEND io_deps camruler::${layer})
+  endif()
+endforeach()
+camruler_module(io DEPS ${io_deps})
 target_compile_definitions(camruler_io PUBLIC CAMRULER_VERSION="${PROJECT_VERSION}")

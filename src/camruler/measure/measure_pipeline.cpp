@@ -1,0 +1,162 @@
+#include "camruler/measure/measure_pipeline.h"
+
+#include "camruler/core/camera_from_homography.h"
+#include "camruler/measure/footprint_correction.h"
+#include "camruler/measure/object_segmenter.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace camruler::measure {
+namespace {
+
+MeasureFailure to_measure_failure(SheetFailure f) {
+  switch (f) {
+    case SheetFailure::kNone: return MeasureFailure::kNone;
+    case SheetFailure::kNotFound: return MeasureFailure::kNoReference;
+    case SheetFailure::kLowConfidence: return MeasureFailure::kLowConfidence;
+    case SheetFailure::kMultiple: return MeasureFailure::kMultipleReferences;
+    case SheetFailure::kPartial: return MeasureFailure::kPartialReference;
+  }
+  return MeasureFailure::kNoReference;
+}
+
+std::vector<cv::Point2d> to_image(const std::vector<cv::Point2d>& outline_in_sheet,
+                                  const PlaneHomography& image_from_sheet) {
+  return image_from_sheet.map(outline_in_sheet);
+}
+
+// The A4 paper's method: scale factors from the sheet's axis-aligned pixel box, one per axis.
+void apply_bbox_method(const SheetDetection& sheet, const ReferenceSpec& ref, ObjectMeasurement& o) {
+  std::vector<cv::Point2f> corners(sheet.corners_in_image.begin(), sheet.corners_in_image.end());
+  const cv::Rect2f sheet_box = cv::boundingRect(corners);
+  const bool landscape = sheet_box.width > sheet_box.height;
+  const double rx = (landscape ? ref.long_mm : ref.short_mm) / sheet_box.width;
+  const double ry = (landscape ? ref.short_mm : ref.long_mm) / sheet_box.height;
+  const double w = o.bbox_in_image.width * rx, h = o.bbox_in_image.height * ry;
+  std::vector<cv::Point2d> scaled;
+  for (const auto& p : o.contour_in_image) scaled.emplace_back(p.x * rx, p.y * ry);
+  const cv::Point2d centroid = o.metrics.centroid_mm;
+  o.metrics = compute_shape_metrics(scaled);
+  o.metrics.extent_x_mm = w;
+  o.metrics.extent_y_mm = h;
+  o.metrics.length_mm = std::max(w, h);
+  o.metrics.width_mm = std::min(w, h);
+  o.metrics.angle_deg = w >= h ? 0.0 : 90.0;
+  o.metrics.diagonal_mm = box_diagonal(w, h);  // Eq. 1
+  o.metrics.centroid_mm = centroid;
+}
+
+// 1-sigma size uncertainty: edge localisation (a third of a source pixel on each side) and the
+// scale error from the sheet's fitted edges.
+double size_uncertainty(const ObjectMeasurement& o, const SheetDetection& sheet,
+                        const ReferenceSpec& ref, double mm_per_px) {
+  const double edge = 0.33 * mm_per_px * std::sqrt(2.0);
+  const double side_px = ref.long_mm / mm_per_px;
+  const double scale_rel = std::max(sheet.edge_rms_px, 0.15) * std::sqrt(2.0) / side_px;
+  const double scale = scale_rel * o.metrics.length_mm;
+  return std::sqrt(edge * edge + scale * scale);
+}
+
+}  // namespace
+
+const char* method_name(MeasureMethod method) {
+  return method == MeasureMethod::kBbox ? "bbox" : "plane";
+}
+
+MeasureReport measure_image(const cv::Mat& bgr, const MeasureOptions& options) {
+  MeasureReport report;
+  report.method = options.method;
+  report.reference = options.reference;
+  report.image_size = bgr.size();
+  if (bgr.empty() || bgr.type() != CV_8UC3) {
+    report.failure = MeasureFailure::kInvalidOptions;
+    report.message = "the image is empty or not a 3-channel colour image";
+    return report;
+  }
+  if (options.reference.is_disc()) {
+    report.failure = MeasureFailure::kNoReference;
+    report.message = "disc references are measured by measure_with_disc()";
+    return report;
+  }
+  SheetDetectorOptions sheet_options;
+  sheet_options.reference = options.reference;
+  sheet_options.min_confidence = options.min_confidence;
+  SheetReport sheet_report = detect_sheet(bgr, sheet_options);
+  report.sheet = sheet_report.sheet ? sheet_report.sheet : sheet_report.best_candidate;
+  if (!sheet_report.sheet) {
+    report.failure = to_measure_failure(sheet_report.failure);
+    report.message = sheet_report.reason;
+    return report;
+  }
+  const SheetDetection& sheet = *sheet_report.sheet;
+  const PlaneHomography image_from_sheet = sheet.sheet_from_image.inverse();
+  const cv::Point2d sheet_centre(options.reference.short_mm / 2, options.reference.long_mm / 2);
+  report.mm_per_px_at_center = 1.0 / image_from_sheet.local_scale(sheet_centre);
+
+  SegmenterOptions seg;
+  seg.min_object_area_mm2 = options.min_object_area_mm2;
+  std::vector<SegmentedObject> segmented =
+      segment_objects(bgr, sheet.sheet_from_image, options.reference, seg);
+
+  // Camera for the height correction: focal from the user (EXIF), else from the sheet.
+  const cv::Point2d principal(bgr.cols / 2.0, bgr.rows / 2.0);
+  std::optional<double> focal = options.focal_px ? options.focal_px : sheet.focal_px;
+  std::optional<PlanePose> pose;
+  cv::Matx33d K = cv::Matx33d::eye();
+  if (options.object_height_mm) {
+    if (!focal) {
+      focal = 0.9 * std::max(bgr.cols, bgr.rows);
+      report.notes.push_back(
+          "focal length unknown (sheet seen nearly straight on, no EXIF): assumed 0.9 x image width "
+          "for the height correction; the correction is small in such views");
+    }
+    K = cv::Matx33d(*focal, 0, principal.x, 0, *focal, principal.y, 0, 0, 1);
+    pose = pose_from_homography(image_from_sheet.matrix(), K);
+  }
+
+  for (SegmentedObject& s : segmented) {
+    ObjectMeasurement o;
+    o.outline_in_sheet = s.outline_in_sheet;
+    o.contour_in_image = to_image(s.outline_in_sheet, image_from_sheet);
+    o.overhangs_sheet = s.overhangs_sheet;
+    o.has_height = s.shadow_fraction > 0.08 || s.shading_spread > 0.6;
+    std::vector<cv::Point2f> cf(o.contour_in_image.begin(), o.contour_in_image.end());
+    o.bbox_in_image = cv::boundingRect(cf);
+    o.touches_image_border = o.bbox_in_image.x <= 1 || o.bbox_in_image.y <= 1 ||
+                             o.bbox_in_image.br().x >= bgr.cols - 2 ||
+                             o.bbox_in_image.br().y >= bgr.rows - 2;
+    if (options.object_height_mm && pose && options.method == MeasureMethod::kPlane) {
+      o.outline_in_sheet = correct_footprint(o.contour_in_image, sheet.sheet_from_image, *pose, K,
+                                             *options.object_height_mm);
+      o.height_corrected = true;
+    }
+    o.metrics = compute_shape_metrics(o.outline_in_sheet);
+    o.center_in_sheet = o.metrics.centroid_mm;
+    o.center_in_image = image_from_sheet(o.center_in_sheet);
+    if (options.method == MeasureMethod::kBbox) apply_bbox_method(sheet, options.reference, o);
+    const double mm_per_px = 1.0 / image_from_sheet.local_scale(o.center_in_sheet);
+    o.uncertainty_mm = size_uncertainty(o, sheet, options.reference, mm_per_px);
+    if (o.metrics.area_mm2 < options.min_object_area_mm2) continue;
+    report.objects.push_back(std::move(o));
+  }
+  // Reading order on the sheet: top to bottom in 20 mm bands, then left to right.
+  std::sort(report.objects.begin(), report.objects.end(), [](const auto& a, const auto& b) {
+    const int ba = int(a.center_in_sheet.y / 20), bb = int(b.center_in_sheet.y / 20);
+    return ba != bb ? ba < bb : a.center_in_sheet.x < b.center_in_sheet.x;
+  });
+  for (size_t i = 0; i < report.objects.size(); ++i) report.objects[i].id = int(i) + 1;
+  if (options.method == MeasureMethod::kBbox)
+    report.notes.push_back("bbox method (the A4 paper): axis-aligned boxes and per-axis scale "
+                           "factors; valid only for a sheet square to the image, seen from above");
+  bool any_height = false;
+  for (const auto& o : report.objects) any_height |= o.has_height && !o.height_corrected;
+  if (any_height)
+    report.notes.push_back("objects flagged has_height look three-dimensional: their size is the "
+                           "silhouette footprint, too large; give --object-height MM to correct it");
+  return report;
+}
+
+}  // namespace camruler::measure
