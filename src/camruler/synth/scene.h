@@ -58,9 +58,9 @@ enum class SheetPattern { kPlainPaper, kCheckerboard };
 
 // A reference on the table: its world pose (corner 0 position, direction of its x axis).
 struct SheetPlacement {
-  ReferenceSpec spec;              // rectangle or disc (disc: corner_in_world is its centre)
+  ReferenceSpec spec;  // rectangle or disc (disc: corner_in_world is its centre)
   cv::Point2d corner_in_world{0, 0};
-  double yaw_rad = 0;              // angle of the sheet's x axis from the world x axis
+  double yaw_rad = 0;  // angle of the sheet's x axis from the world x axis
   SheetPattern pattern = SheetPattern::kPlainPaper;
   int board_cols = 9, board_rows = 7;  // checkerboard squares when pattern is kCheckerboard
   double square_mm = 25;
@@ -89,29 +89,34 @@ struct BoxObject {
   cv::Vec3d bgr{60, 90, 160};
 };
 
+// The box's footprint corners on the table, counter-clockwise (world mm).
+std::vector<cv::Point2d> box_footprint_in_world(const BoxObject& box);
+
 struct SceneSpec {
   PinholeCamera camera;
   std::vector<SheetPlacement> sheets;  // usually one; zero or two for bad-input tests
   std::vector<FlatObject> flat_objects;
   std::vector<BoxObject> boxes;
   Lighting lighting = Lighting::kControlled;
-  bool light_table = false;     // table nearly as bright as the paper
-  uint64_t texture_seed = 1;    // table wood/cloth texture
-  double noise_sigma = 2.0;     // sensor noise, 0..255 levels
-  double blur_sigma_px = 0.6;   // optics blur
-  int jpeg_quality = 92;        // 0: no JPEG round trip
-  int supersample = 2;          // anti-aliasing: rays per pixel along each axis
+  bool light_table = false;                      // table nearly as bright as the paper
+  uint64_t texture_seed = 1;                     // table wood/cloth texture
+  double noise_sigma = 2.0;                      // sensor noise, 0..255 levels
+  double blur_sigma_px = 0.6;                    // optics blur
+  int jpeg_quality = 92;                         // 0: no JPEG round trip
+  int supersample = 2;                           // anti-aliasing: rays per pixel along each axis
   cv::Vec3d light_dir_in_world{0.3, -0.2, 1.0};  // towards the main light (shadows of boxes)
+  uint64_t lighting_seed = 1;  // gradient directions, flash hot-spot position and size
+  uint64_t noise_seed = 1;     // sensor noise pattern
 };
 
 struct RandomSceneOptions {
   int width = 1600, height = 1200;
   double min_tilt_deg = 0, max_tilt_deg = 10;  // camera axis from straight down
-  std::optional<Lighting> lighting;             // nullopt: drawn at random
-  ReferenceSpec reference;                       // default a4
+  std::optional<Lighting> lighting;            // nullopt: drawn at random
+  ReferenceSpec reference;                     // default a4
   int min_flat_objects = 2, max_flat_objects = 5;
   int max_boxes = 0;
-  bool allow_overhang = false;   // objects crossing the sheet's edge
+  bool allow_overhang = false;  // objects crossing the sheet's edge
   bool allow_distortion = false;
   bool allow_light_table = false;
 };
@@ -121,27 +126,43 @@ SceneSpec random_scene(const RandomSceneOptions& options, uint64_t seed);
 
 struct ObjectTruth {
   std::string kind;
-  ShapeMetrics metrics;        // footprint metrics in the sheet frame (mm)
-  double height_mm = 0;        // 0 for flat objects
-  cv::Point2d center_in_image; // projection of the footprint centroid (px)
-  cv::Point2d center_in_sheet; // footprint centroid in the sheet frame (mm)
+  ShapeMetrics metrics;         // footprint metrics in the sheet frame (mm)
+  double height_mm = 0;         // 0 for flat objects
+  cv::Point2d center_in_image;  // projection of the footprint centroid (px)
+  cv::Point2d center_in_sheet;  // footprint centroid in the sheet frame (mm)
   bool overhangs_sheet = false;
-  bool fully_visible = true;   // whole object inside the image
+  bool fully_visible = true;  // whole object inside the image (occlusion is not considered)
+  cv::Rect2d bbox_in_image;   // bounding box of the projected object (top and bottom of boxes)
 };
 
 struct SceneTruth {
   std::vector<std::array<cv::Point2d, 4>> sheet_corners_in_image;  // per sheet, corners 0..3 (px)
   std::vector<ObjectTruth> objects;
-  double tilt_deg = 0;         // camera axis from straight down
+  double tilt_deg = 0;  // camera axis from straight down
   std::string lighting;
   cv::Matx33d intrinsics;
+  cv::Size image_size;
+  cv::Vec<double, 5> distortion{0, 0, 0, 0, 0};  // OpenCV order k1 k2 p1 p2 k3
+  cv::Matx33d rotation_cam_from_world = cv::Matx33d::eye();
+  cv::Vec3d translation_cam_from_world{0, 0, 0};
 };
 
 struct RenderedScene {
   cv::Mat bgr;  // CV_8UC3
   SceneTruth truth;
+  // The JPEG file whose decoding is exactly `bgr` (empty when spec.jpeg_quality is 0), so that a
+  // written file and the in-memory image agree pixel for pixel.
+  std::vector<uint8_t> jpeg;
 };
 
+// Renders the photo and its truth. Any camera works (stereo: the same spec with another camera).
 RenderedScene render_scene(const SceneSpec& spec);
+
+// The ground truth alone (no rendering), e.g. for a second camera of a stereo pair.
+// Object metrics are in the frame of sheets[0] (world frame when there is no sheet).
+SceneTruth compute_truth(const SceneSpec& spec);
+
+// Tilt of the camera's optical axis from straight down (world -z), degrees.
+double camera_tilt_deg(const PinholeCamera& camera);
 
 }  // namespace camruler::synth

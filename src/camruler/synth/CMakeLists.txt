@@ -1,0 +1,1 @@
+camruler_module(synth DEPS camruler::core opencv_imgcodecs)
