@@ -1,0 +1,234 @@
+#include "camruler/stereo/ncc_matcher.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace camruler::stereo {
+
+const char* match_method_name(MatchMethod method) {
+  switch (method) {
+    case MatchMethod::kWholeBox:
+      return "box";
+    case MatchMethod::kPatches:
+      return "patches";
+  }
+  return "?";
+}
+
+double parabolic_peak_offset(double before, double at, double after) {
+  const double denominator = before - 2 * at + after;
+  if (!(denominator < 0)) return 0;  // not a maximum (flat or NaN): no refinement
+  return std::clamp(0.5 * (before - after) / denominator, -0.5, 0.5);
+}
+
+namespace {
+
+struct Peak {
+  bool ok = false;
+  std::string reason;
+  double score = 0;
+  int x_int = 0;     // template top-left in the right image at the integer peak
+  double x_sub = 0;  // ... refined
+  double y_sub = 0;
+};
+
+// Best position of left(t) in the right image with x in [t.x - dmax, t.x - dmin], rows t.y +- band.
+Peak match_rect(const cv::Mat& left, const cv::Mat& right, const cv::Rect& t, double dmin,
+                double dmax, int band, int coarse_above) {
+  Peak peak;
+  const int x_lo = t.x - int(std::ceil(dmax)), x_hi = t.x - int(std::floor(dmin));
+  const int x_lo_c = std::max(0, x_lo), x_hi_c = std::min(right.cols - t.width, x_hi);
+  if (x_hi_c < x_lo_c) {
+    peak.reason = "the object leaves the right image";
+    return peak;
+  }
+  const int y_lo = std::max(0, t.y - band), y_hi = std::min(right.rows - t.height, t.y + band);
+  if (y_hi < y_lo) {
+    peak.reason = "the box is outside the right image";
+    return peak;
+  }
+  const cv::Mat templ = left(t);
+  // Restrict the full-resolution search around a coarse peak for large templates.
+  int sx_lo = x_lo_c, sx_hi = x_hi_c, sy_lo = y_lo, sy_hi = y_hi;
+  const int largest = std::max(t.width, t.height);
+  if (largest > coarse_above && x_hi_c - x_lo_c > 16) {
+    const int k = largest > 4 * coarse_above ? 4 : 2;
+    cv::Mat small_t, small_s;
+    cv::resize(templ, small_t, cv::Size(), 1.0 / k, 1.0 / k, cv::INTER_AREA);
+    const cv::Rect strip(x_lo_c, y_lo, x_hi_c - x_lo_c + t.width, y_hi - y_lo + t.height);
+    cv::resize(right(strip), small_s, cv::Size(), 1.0 / k, 1.0 / k, cv::INTER_AREA);
+    if (small_s.cols >= small_t.cols && small_s.rows >= small_t.rows && small_t.cols >= 4 &&
+        small_t.rows >= 4) {
+      cv::Mat coarse;
+      cv::matchTemplate(small_s, small_t, coarse, cv::TM_CCOEFF_NORMED);
+      cv::Point at;
+      cv::minMaxLoc(coarse, nullptr, nullptr, nullptr, &at);
+      const int cx = x_lo_c + at.x * k, cy = y_lo + at.y * k;
+      sx_lo = std::max(x_lo_c, cx - k - 2);
+      sx_hi = std::min(x_hi_c, cx + k + 2);
+      sy_lo = std::max(y_lo, cy - k - 1);
+      sy_hi = std::min(y_hi, cy + k + 1);
+    }
+  }
+  const cv::Rect strip(sx_lo, sy_lo, sx_hi - sx_lo + t.width, sy_hi - sy_lo + t.height);
+  cv::Mat result;
+  cv::matchTemplate(right(strip), templ, result, cv::TM_CCOEFF_NORMED);
+  double best = 0;
+  cv::Point at;
+  cv::minMaxLoc(result, nullptr, &best, nullptr, &at);
+  if (!std::isfinite(best)) {
+    peak.reason = "the correlation is undefined (flat image)";
+    return peak;
+  }
+  peak.score = best;
+  peak.x_int = sx_lo + at.x;
+  const int y_int = sy_lo + at.y;
+  // A peak on the search range's large-disparity end: the true match may lie beyond it.
+  if (peak.x_int == x_lo_c && (x_lo_c > x_lo || x_lo_c == 0)) {
+    peak.reason = "the object leaves the right image";
+    return peak;
+  }
+  if (peak.x_int == x_lo && dmax > dmin) {
+    peak.reason = "the disparity is at the end of the search range";
+    return peak;
+  }
+  const float* row = result.ptr<float>(at.y);
+  double dx = 0, dy = 0;
+  if (at.x > 0 && at.x + 1 < result.cols)
+    dx = parabolic_peak_offset(row[at.x - 1], row[at.x], row[at.x + 1]);
+  if (at.y > 0 && at.y + 1 < result.rows)
+    dy = parabolic_peak_offset(result.at<float>(at.y - 1, at.x), row[at.x],
+                               result.at<float>(at.y + 1, at.x));
+  peak.x_sub = peak.x_int + dx;
+  peak.y_sub = y_int + dy;
+  peak.ok = true;
+  return peak;
+}
+
+double stddev_of(const cv::Mat& m) {
+  cv::Scalar mean, sd;
+  cv::meanStdDev(m, mean, sd);
+  return sd[0];
+}
+
+}  // namespace
+
+StereoMatch match_in_right(const cv::Mat& left_gray, const cv::Mat& right_gray,
+                           const cv::Rect2d& box_in_left, const MatchOptions& options) {
+  StereoMatch match;
+  CV_Assert(left_gray.type() == CV_8UC1 && right_gray.type() == CV_8UC1);
+  const cv::Rect2d image(0, 0, left_gray.cols, left_gray.rows);
+  const cv::Rect2d visible = box_in_left & image;
+  if (visible.width < 4 || visible.height < 4) {
+    match.reason = "the box is (almost) outside the left image";
+    return match;
+  }
+  const cv::Rect t(int(std::floor(visible.x)), int(std::floor(visible.y)),
+                   std::max(4, int(std::lround(visible.width))),
+                   std::max(4, int(std::lround(visible.height))));
+  const cv::Rect templ = t & cv::Rect(0, 0, left_gray.cols, left_gray.rows);
+  const double dmin = options.min_disparity_px;
+  const double dmax = options.max_disparity_px > 0 ? options.max_disparity_px : double(templ.x);
+  if (dmax < dmin) {
+    match.reason = "the object leaves the right image";
+    return match;
+  }
+
+  double disparity = 0, row_offset = 0;
+  if (options.method == MatchMethod::kWholeBox) {
+    if (stddev_of(left_gray(templ)) < 1.0) {
+      match.reason = "the box has no texture to match";
+      return match;
+    }
+    const Peak peak = match_rect(left_gray, right_gray, templ, dmin, dmax, options.band_px,
+                                 options.coarse_above_px);
+    if (!peak.ok) {
+      match.reason = peak.reason;
+      match.score = peak.score;
+      return match;
+    }
+    match.score = peak.score;
+    if (peak.score < options.min_score) {
+      match.reason = "no match above the score gate";
+      // The search could not go as far left as wanted: the match may lie outside the image.
+      if (options.max_disparity_px <= 0 || options.max_disparity_px > templ.x)
+        match.reason += " (the object may leave the right image)";
+      return match;
+    }
+    disparity = templ.x - peak.x_sub;
+    row_offset = peak.y_sub - templ.y;
+    match.disparity_paper_px = std::abs(double(templ.x - peak.x_int));
+  } else {
+    const int grid = std::max(1, options.patch_grid);
+    const double inner_w = templ.width * options.inner_fraction;
+    const double inner_h = templ.height * options.inner_fraction;
+    const int cells = std::max(1, std::min(grid, int(std::min(inner_w, inner_h) / 7)));
+    const int pw = std::max(7, int(inner_w / cells)), ph = std::max(7, int(inner_h / cells));
+    const double x0 = templ.x + (templ.width - inner_w) / 2,
+                 y0 = templ.y + (templ.height - inner_h) / 2;
+    std::vector<double> disparities, scores, rows;
+    for (int j = 0; j < cells; ++j)
+      for (int i = 0; i < cells; ++i) {
+        cv::Rect p(int(x0 + i * inner_w / cells), int(y0 + j * inner_h / cells), pw, ph);
+        p &= templ;
+        if (p.width < 5 || p.height < 5) continue;
+        if (stddev_of(left_gray(p)) < options.min_patch_stddev) continue;
+        const Peak peak = match_rect(left_gray, right_gray, p, dmin, std::min(dmax, double(p.x)),
+                                     options.band_px, options.coarse_above_px);
+        if (!peak.ok || peak.score < options.min_score) continue;
+        disparities.push_back(p.x - peak.x_sub);
+        scores.push_back(peak.score);
+        rows.push_back(peak.y_sub - p.y);
+      }
+    if (disparities.size() < 3) {
+      match.reason = "too few patches of the box matched above the score gate";
+      return match;
+    }
+    // The mode: the disparity with the most others within a tolerance; ties go to the nearer.
+    size_t best = 0;
+    int best_support = -1;
+    for (size_t a = 0; a < disparities.size(); ++a) {
+      const double tol = std::max(0.5, 0.04 * std::abs(disparities[a]));
+      int support = 0;
+      for (double d : disparities) support += std::abs(d - disparities[a]) <= tol;
+      if (support > best_support ||
+          (support == best_support && disparities[a] > disparities[best])) {
+        best_support = support;
+        best = a;
+      }
+    }
+    const double tol = std::max(0.5, 0.04 * std::abs(disparities[best]));
+    std::vector<double> in_d, in_s, in_r;
+    for (size_t a = 0; a < disparities.size(); ++a)
+      if (std::abs(disparities[a] - disparities[best]) <= tol) {
+        in_d.push_back(disparities[a]);
+        in_s.push_back(scores[a]);
+        in_r.push_back(rows[a]);
+      }
+    auto median = [](std::vector<double> v) {
+      std::sort(v.begin(), v.end());
+      const size_t n = v.size();
+      return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+    };
+    disparity = median(in_d);
+    row_offset = median(in_r);
+    match.score = median(in_s);
+    match.patches_used = int(in_d.size());
+    match.disparity_paper_px = std::abs(std::round(disparity));
+  }
+  if (!(disparity > 0)) {
+    match.reason = "zero or negative disparity (the object is at infinity or the match is wrong)";
+    return match;
+  }
+  match.disparity_px = disparity;
+  match.row_offset_px = row_offset;
+  match.box_in_right = cv::Rect2d(box_in_left.x - disparity, box_in_left.y + row_offset,
+                                  box_in_left.width, box_in_left.height);
+  match.matched = true;
+  return match;
+}
+
+}  // namespace camruler::stereo

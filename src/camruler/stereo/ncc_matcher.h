@@ -1,0 +1,58 @@
+// Finding a left-image object in the right image by normalized cross-correlation (the paper's
+// step that replaces a second detector run): the left box's pixels are the template, searched
+// along the epipolar band of the right image (rows +-band_px; a rectified pair needs only a few,
+// an unrectified one more), accepted when the correlation coefficient (cv::TM_CCOEFF_NORMED)
+// reaches min_score (the paper: 0.5), and refined to sub-pixel by a parabola through the peak.
+//
+// Two disparities are reported: the paper's d = |x_min_left - x_min_right| at the integer peak, and
+// the sub-pixel shift of the match, x_left - x_right (positive for a point in front of the rig).
+//
+// kPatches matches a grid of small patches inside the box instead of the whole box and takes the
+// foreground mode of their disparities: a whole-box template is dragged towards the background
+// that shows around a car or a person (KITTI), a patch on the object is not.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <limits>
+#include <string>
+
+namespace camruler::stereo {
+
+enum class MatchMethod { kWholeBox, kPatches };
+const char* match_method_name(MatchMethod method);
+
+struct MatchOptions {
+  double min_score = 0.5;       // gate on the correlation coefficient
+  int band_px = 3;              // rows searched above and below the box's rows
+  double min_disparity_px = 0;  // search range of x_left - x_right
+  double max_disparity_px = 0;  // 0: up to the box's own x (the whole row to its left)
+  MatchMethod method = MatchMethod::kWholeBox;
+  // kPatches: a patch_grid x patch_grid grid over the central inner_fraction of the box.
+  int patch_grid = 6;
+  double inner_fraction = 0.8;
+  double min_patch_stddev = 4.0;  // grey levels; flatter patches match anywhere and are skipped
+  // Templates larger than this (px) are first matched on a reduced pyramid level, then refined
+  // at full resolution around the coarse peak (same result on textured objects, much faster).
+  int coarse_above_px = 48;
+};
+
+struct StereoMatch {
+  bool matched = false;
+  std::string reason;       // why not matched
+  cv::Rect2d box_in_right;  // the left box moved by the match
+  double score = 0;         // correlation coefficient at the peak (kPatches: median)
+  double disparity_px = std::numeric_limits<double>::quiet_NaN();        // sub-pixel shift
+  double disparity_paper_px = std::numeric_limits<double>::quiet_NaN();  // |x_min_l - x_min_r|
+  double row_offset_px = 0;  // vertical shift of the match (near 0 when rectified)
+  int patches_used = 0;      // kPatches: patches that passed the gates
+};
+
+// left_gray and right_gray: CV_8UC1 of the same size; box_in_left in left pixels.
+StereoMatch match_in_right(const cv::Mat& left_gray, const cv::Mat& right_gray,
+                           const cv::Rect2d& box_in_left, const MatchOptions& options = {});
+
+// Sub-pixel offset of a peak from three samples around it (left, centre, right), in (-0.5, 0.5).
+double parabolic_peak_offset(double before, double at, double after);
+
+}  // namespace camruler::stereo
