@@ -1,0 +1,293 @@
+#include "camruler/plane/board_difference.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace camruler::plane {
+namespace {
+
+// Plane coordinates are scaled to metres-ish units to keep the quadratic fit well conditioned.
+constexpr double kFieldScale = 1e-3;
+
+cv::Vec<double, 6> basis(const cv::Point2d& p) {
+  const double x = p.x * kFieldScale, y = p.y * kFieldScale;
+  return {1, x, y, x * x, x * y, y * y};
+}
+
+cv::Vec3d eval(const cv::Matx<double, 3, 6>& c, const cv::Point2d& p) {
+  return c * basis(p);
+}
+
+cv::Point2d apply(const cv::Matx33d& h, double x, double y) {
+  const double w = h(2, 0) * x + h(2, 1) * y + h(2, 2);
+  return {(h(0, 0) * x + h(0, 1) * y + h(0, 2)) / w, (h(1, 0) * x + h(1, 1) * y + h(1, 2)) / w};
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+// Robust least-squares fit of one colour class's per-square medians: quadratic when there are
+// enough squares, else constant; squares far off the fit (covered by objects) are dropped.
+cv::Matx<double, 3, 6> robust_field(const std::vector<cv::Point2d>& at,
+                                    const std::vector<cv::Vec3d>& value) {
+  const int terms = at.size() >= 15 ? 6 : 1;
+  std::vector<bool> use(at.size(), true);
+  cv::Matx<double, 3, 6> c = cv::Matx<double, 3, 6>::zeros();
+  for (int iter = 0; iter < 4; ++iter) {
+    int n = 0;
+    for (bool u : use) n += u;
+    if (n < terms) break;
+    cv::Mat a(n, terms, CV_64F), b(n, 3, CV_64F);
+    int r = 0;
+    for (size_t k = 0; k < at.size(); ++k) {
+      if (!use[k]) continue;
+      const cv::Vec<double, 6> f = basis(at[k]);
+      for (int t = 0; t < terms; ++t) a.at<double>(r, t) = f[t];
+      for (int ch = 0; ch < 3; ++ch) b.at<double>(r, ch) = value[k][ch];
+      ++r;
+    }
+    cv::Mat x;
+    cv::solve(a, b, x, cv::DECOMP_SVD);
+    c = cv::Matx<double, 3, 6>::zeros();
+    for (int t = 0; t < terms; ++t)
+      for (int ch = 0; ch < 3; ++ch) c(ch, t) = x.at<double>(t, ch);
+    std::vector<double> residual(at.size());
+    std::vector<double> used;
+    for (size_t k = 0; k < at.size(); ++k) {
+      residual[k] = cv::norm(eval(c, at[k]) - value[k]);
+      if (use[k]) used.push_back(residual[k]);
+    }
+    const double limit = std::max(8.0, 3.0 * 1.4826 * median(used));
+    for (size_t k = 0; k < at.size(); ++k) use[k] = residual[k] <= limit;
+  }
+  return c;
+}
+
+cv::Rect board_rect_in_image(const PlaneCalibration& cal) {
+  const cv::Matx33d image_from_plane = cal.plane_from_image.inv();
+  std::vector<cv::Point2f> pts;
+  for (double x : {0.0, cal.board_size_mm.width})
+    for (double y : {0.0, cal.board_size_mm.height}) {
+      const cv::Point2d p = apply(image_from_plane, x, y);
+      pts.emplace_back(float(p.x), float(p.y));
+    }
+  return cv::boundingRect(pts) & cv::Rect(0, 0, cal.image_size.width, cal.image_size.height);
+}
+
+// Largest connected part of a binary mask, holes filled; its outer contour (mask pixels).
+std::vector<cv::Point> largest_part(cv::Mat& mask) {
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  mask.setTo(0);
+  if (contours.empty()) return {};
+  size_t best = 0;
+  for (size_t k = 1; k < contours.size(); ++k)
+    if (cv::contourArea(contours[k]) > cv::contourArea(contours[best])) best = k;
+  cv::drawContours(mask, contours, int(best), cv::Scalar(255), cv::FILLED);
+  return contours[best];
+}
+
+}  // namespace
+
+cv::Vec3d BoardAppearance::dark_at(const cv::Point2d& p) const {
+  return eval(dark, p);
+}
+cv::Vec3d BoardAppearance::light_at(const cv::Point2d& p) const {
+  return eval(light, p);
+}
+
+std::optional<BoardAppearance> estimate_board_appearance(const PlaneCalibration& cal,
+                                                         const cv::Mat& bgr) {
+  if (bgr.empty() || bgr.type() != CV_8UC3) return std::nullopt;
+  const cv::Matx33d image_from_plane = cal.plane_from_image.inv();
+  const double s = cal.board.square_mm;
+  const int nx = cal.corners_along_x + 1, ny = cal.corners_along_y + 1;
+  std::vector<cv::Point2d> at[2];
+  std::vector<cv::Vec3d> value[2];
+  for (int b = 0; b < ny; ++b)
+    for (int a = 0; a < nx; ++a) {
+      std::vector<double> ch[3];
+      for (int sy = 0; sy < 5; ++sy)
+        for (int sx = 0; sx < 5; ++sx) {
+          const cv::Point2d p =
+              apply(image_from_plane, (a + 0.3 + 0.1 * sx) * s, (b + 0.3 + 0.1 * sy) * s);
+          const int x = int(std::lround(p.x)), y = int(std::lround(p.y));
+          if (x < 0 || y < 0 || x >= bgr.cols || y >= bgr.rows) continue;
+          const cv::Vec3b v = bgr.at<cv::Vec3b>(y, x);
+          for (int c = 0; c < 3; ++c) ch[c].push_back(v[c]);
+        }
+      if (ch[0].size() < 5) continue;
+      at[(a + b) % 2].emplace_back((a + 0.5) * s, (b + 0.5) * s);
+      value[(a + b) % 2].emplace_back(median(ch[0]), median(ch[1]), median(ch[2]));
+    }
+  if (at[0].empty() || at[1].empty()) return std::nullopt;
+  std::vector<double> luma[2];
+  for (int k = 0; k < 2; ++k)
+    for (const cv::Vec3d& v : value[k]) luma[k].push_back(v[0] + v[1] + v[2]);
+  const int dark = median(luma[0]) < median(luma[1]) ? 0 : 1;
+  BoardAppearance model;
+  model.dark = robust_field(at[dark], value[dark]);
+  model.light = robust_field(at[1 - dark], value[1 - dark]);
+  model.dark_parity = dark;
+  return model;
+}
+
+cv::Mat board_difference_map(const PlaneCalibration& cal, const BoardAppearance& model,
+                             const cv::Mat& bgr, const cv::Rect& roi_in, double scale,
+                             double edge_band_px) {
+  const cv::Rect roi = roi_in & cv::Rect(0, 0, bgr.cols, bgr.rows);
+  if (roi.empty()) return {};
+  cv::Mat src = bgr(roi);
+  if (scale < 1.0) cv::resize(src, src, cv::Size(), scale, scale, cv::INTER_AREA);
+  const double step = 1.0 / scale;  // full-resolution pixels per map pixel
+  const double band_px = edge_band_px + 0.5 * step;
+  cv::Mat out(src.size(), CV_32F);
+  const double s = cal.board.square_mm, wx = cal.board_size_mm.width, wy = cal.board_size_mm.height;
+  const cv::Matx33d& h = cal.plane_from_image;
+  cv::parallel_for_(cv::Range(0, src.rows), [&](const cv::Range& rows) {
+    for (int v = rows.start; v < rows.end; ++v) {
+      float* o = out.ptr<float>(v);
+      const cv::Vec3b* in = src.ptr<cv::Vec3b>(v);
+      const double py = roi.y + (v + 0.5) * step - 0.5;
+      for (int u = 0; u < src.cols; ++u) {
+        const double px = roi.x + (u + 0.5) * step - 0.5;
+        const cv::Point2d p = apply(h, px, py);
+        if (p.x < 0 || p.y < 0 || p.x >= wx || p.y >= wy) {
+          o[u] = -1;
+          continue;
+        }
+        // Local size of a full-resolution pixel on the plane, the larger of its two sides.
+        const cv::Point2d pu = apply(h, px + 1, py), pv = apply(h, px, py + 1);
+        const double mm_per_px = std::max(cv::norm(pu - p), cv::norm(pv - p));
+        const double fx = std::fmod(p.x, s), fy = std::fmod(p.y, s);
+        const double edge_mm = std::min(std::min(fx, s - fx), std::min(fy, s - fy));
+        const cv::Vec3d dark = model.dark_at(p), light = model.light_at(p);
+        const cv::Vec3d seen(in[u][0], in[u][1], in[u][2]);
+        const cv::Vec3d span = light - dark;
+        const double contrast = std::max(10.0, cv::norm(span));
+        double distance;
+        if (edge_mm / mm_per_px < band_px) {
+          // Any blend of the two square colours: distance to the segment dark..light.
+          const double t = std::clamp((seen - dark).dot(span) / (contrast * contrast), 0.0, 1.0);
+          distance = cv::norm(seen - (dark + t * span));
+        } else {
+          const int parity = (int(p.x / s) + int(p.y / s)) % 2;
+          distance = cv::norm(seen - (parity == model.dark_parity ? dark : light));
+        }
+        o[u] = float(distance / contrast);
+      }
+    }
+  });
+  return out;
+}
+
+namespace {
+
+FoundObject refine_object(const PlaneCalibration& cal, const BoardAppearance& model,
+                          const cv::Mat& bgr, const cv::Rect& box,
+                          const BoardDifferenceOptions& options) {
+  FoundObject object;
+  const cv::Rect roi = box & cv::Rect(0, 0, bgr.cols, bgr.rows);
+  if (roi.empty()) return object;
+  const cv::Mat diff = board_difference_map(cal, model, bgr, roi, 1.0, options.edge_band_px);
+  cv::Mat mask = diff > options.threshold;
+  const cv::Mat kernel3 = cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3});
+  const cv::Mat kernel7 = cv::getStructuringElement(cv::MORPH_ELLIPSE, {7, 7});
+  cv::morphologyEx(mask, mask, cv::MORPH_OPEN, kernel3);
+  cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, kernel7);
+  std::vector<cv::Point> contour = largest_part(mask);
+  if (contour.size() < 8) return object;
+  const cv::Rect tight = cv::boundingRect(contour);
+  object.box_in_image = tight + roi.tl();
+  object.mask = mask(tight).clone();
+  for (cv::Point& p : contour) p += roi.tl();
+  object.contour = std::move(contour);
+  object.area_px = double(cv::countNonZero(object.mask));
+  cv::Mat grown;
+  cv::dilate(mask, grown, kernel7);
+  object.touches_board_edge = cv::countNonZero(grown & (diff < 0)) > 0;
+  object.touches_image_border = object.box_in_image.x <= 1 || object.box_in_image.y <= 1 ||
+                                object.box_in_image.br().x >= bgr.cols - 1 ||
+                                object.box_in_image.br().y >= bgr.rows - 1;
+  return object;
+}
+
+}  // namespace
+
+FoundObject object_in_box(const PlaneCalibration& cal, const BoardAppearance& model,
+                          const cv::Mat& bgr, const cv::Rect& box,
+                          const BoardDifferenceOptions& options) {
+  const int pad = 4;
+  return refine_object(
+      cal, model, bgr,
+      cv::Rect(box.x - pad, box.y - pad, box.width + 2 * pad, box.height + 2 * pad), options);
+}
+
+BoardDifferenceReport find_objects_on_board(const PlaneCalibration& cal, const cv::Mat& bgr,
+                                            const BoardDifferenceOptions& options) {
+  BoardDifferenceReport report;
+  if (bgr.empty() || bgr.type() != CV_8UC3) {
+    report.reason = "the image is empty or not a colour image";
+    return report;
+  }
+  if (bgr.size() != cal.image_size) {
+    report.reason = "the plane calibration was made for " + std::to_string(cal.image_size.width) +
+                    "x" + std::to_string(cal.image_size.height) + " images, this one is " +
+                    std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows);
+    return report;
+  }
+  const cv::Rect roi = board_rect_in_image(cal);
+  if (roi.area() < 100) {
+    report.reason = "the calibrated board is not in view";
+    return report;
+  }
+  const auto model = estimate_board_appearance(cal, bgr);
+  if (!model) {
+    report.reason = "the board's squares could not be sampled";
+    return report;
+  }
+  report.contrast =
+      cv::norm(model->light_at({cal.board_size_mm.width / 2, cal.board_size_mm.height / 2}) -
+               model->dark_at({cal.board_size_mm.width / 2, cal.board_size_mm.height / 2}));
+  const double scale =
+      std::min(1.0, double(options.coarse_max_side_px) / std::max(bgr.cols, bgr.rows));
+  const cv::Mat coarse = board_difference_map(cal, *model, bgr, roi, scale, options.edge_band_px);
+  cv::Mat mask = coarse > options.threshold;
+  cv::morphologyEx(mask, mask, cv::MORPH_OPEN,
+                   cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3}));
+  cv::morphologyEx(mask, mask, cv::MORPH_CLOSE,
+                   cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5}));
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  const double mm2_per_coarse_px = std::pow(cal.mm_per_px / scale, 2);
+  std::vector<cv::Rect> boxes;
+  for (const auto& c : contours) {
+    if (cv::contourArea(c) * mm2_per_coarse_px < options.min_area_mm2) continue;
+    const cv::Rect r = cv::boundingRect(c);
+    const int pad = int(std::ceil(4 / scale)) + 4;
+    boxes.emplace_back(int(roi.x + r.x / scale) - pad, int(roi.y + r.y / scale) - pad,
+                       int(r.width / scale) + 2 * pad, int(r.height / scale) + 2 * pad);
+  }
+  std::sort(boxes.begin(), boxes.end(),
+            [](const cv::Rect& a, const cv::Rect& b) { return a.area() > b.area(); });
+  if (int(boxes.size()) > options.max_objects) boxes.resize(size_t(options.max_objects));
+  for (const cv::Rect& box : boxes) {
+    FoundObject object = refine_object(cal, *model, bgr, box, options);
+    if (object.contour.empty()) continue;
+    if (object.area_px * cal.mm_per_px * cal.mm_per_px < options.min_area_mm2) continue;
+    report.objects.push_back(std::move(object));
+  }
+  // Left to right, top to bottom, for stable numbering.
+  std::sort(report.objects.begin(), report.objects.end(),
+            [](const FoundObject& a, const FoundObject& b) {
+              return a.box_in_image.y + a.box_in_image.x < b.box_in_image.y + b.box_in_image.x;
+            });
+  return report;
+}
+
+}  // namespace camruler::plane

@@ -1,0 +1,70 @@
+// Model-free object finding on a calibrated board: objects are what differs from the board's
+// predicted appearance. The homography says, for every pixel, which square of the checkerboard
+// it shows (or that it straddles a square edge); the brightness of the dark and of the light
+// squares is estimated from the photo itself as two smooth fields over the board (robust fits to
+// per-square medians, so that uneven light and the squares hidden by objects do not matter);
+// a pixel belongs to an object when its colour is far from what its square should show,
+// relative to the local light-dark contrast.
+#pragma once
+
+#include "camruler/plane/board_calibration.h"
+
+#include <opencv2/core.hpp>
+
+#include <string>
+#include <vector>
+
+namespace camruler::plane {
+
+struct BoardDifferenceOptions {
+  double threshold = 0.2;     // colour distance / local light-dark contrast that marks an object
+  double edge_band_px = 1.8;  // near a square edge any mix of dark and light is expected
+  int coarse_max_side_px =
+      1100;                   // whole-board pass on a reduced copy; objects refined at full size
+  double min_area_mm2 = 150;  // smaller differences are noise or dirt
+  int max_objects = 64;
+};
+
+struct FoundObject {
+  cv::Rect box_in_image;           // full-resolution pixels
+  cv::Mat mask;                    // CV_8U, box_in_image sized, 255 inside the object
+  std::vector<cv::Point> contour;  // outer contour in image pixels
+  double area_px = 0;
+  bool touches_board_edge = false;  // partly outside the squares area: unreliable
+  bool touches_image_border = false;
+};
+
+struct BoardDifferenceReport {
+  std::vector<FoundObject> objects;
+  std::string reason;   // set when nothing could be computed (image size, board out of view)
+  double contrast = 0;  // median light-dark difference of the board (0..255)
+};
+
+// Photometric model of the board in one photo, reusable for object refinement.
+struct BoardAppearance {
+  // Quadratic fields over the plane (mm) per BGR channel: value = c . (1, x, y, x^2, xy, y^2).
+  cv::Matx<double, 3, 6> dark, light;
+  int dark_parity = 0;  // square (a, b) of the plane frame is dark when (a + b) % 2 == dark_parity
+  cv::Vec3d dark_at(const cv::Point2d& p_mm) const;
+  cv::Vec3d light_at(const cv::Point2d& p_mm) const;
+};
+
+std::optional<BoardAppearance> estimate_board_appearance(const PlaneCalibration& calibration,
+                                                         const cv::Mat& bgr);
+
+// Difference ratio per pixel (CV_32F) over `roi` (full-resolution pixels), sampled every
+// 1/scale pixels; pixels outside the squares area get -1.
+cv::Mat board_difference_map(const PlaneCalibration& calibration, const BoardAppearance& model,
+                             const cv::Mat& bgr, const cv::Rect& roi, double scale,
+                             double edge_band_px);
+
+BoardDifferenceReport find_objects_on_board(const PlaneCalibration& calibration, const cv::Mat& bgr,
+                                            const BoardDifferenceOptions& options);
+
+// The object mask inside a given box (a detector's), by the same difference test: its largest
+// connected part. Empty mask when nothing differs there.
+FoundObject object_in_box(const PlaneCalibration& calibration, const BoardAppearance& model,
+                          const cv::Mat& bgr, const cv::Rect& box,
+                          const BoardDifferenceOptions& options);
+
+}  // namespace camruler::plane

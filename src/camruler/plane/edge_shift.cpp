@@ -1,0 +1,151 @@
+#include "camruler/plane/edge_shift.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+namespace camruler::plane {
+namespace {
+
+// Exact nearest-point queries on a uniform grid of buckets (the edges hold a few hundred to a
+// few thousand points; a k-d tree buys nothing at that size).
+class NearestIndex {
+ public:
+  explicit NearestIndex(const std::vector<cv::Point2d>& points) : points_(points) {
+    double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+    for (const cv::Point2d& p : points) {
+      x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x),
+      y1 = std::max(y1, p.y);
+    }
+    origin_ = {x0, y0};
+    const double area = std::max(1.0, (x1 - x0) * (y1 - y0));
+    cell_ = std::max(1.0, std::sqrt(area / std::max<size_t>(1, points.size())) * 2.0);
+    nx_ = std::max(1, int((x1 - x0) / cell_) + 1);
+    ny_ = std::max(1, int((y1 - y0) / cell_) + 1);
+    start_.assign(size_t(nx_ * ny_) + 1, 0);
+    std::vector<int> cell_of(points.size());
+    for (size_t k = 0; k < points.size(); ++k) {
+      cell_of[k] = cell_index(points[k]);
+      ++start_[size_t(cell_of[k]) + 1];
+    }
+    std::partial_sum(start_.begin(), start_.end(), start_.begin());
+    order_.resize(points.size());
+    std::vector<int> fill(start_.begin(), start_.end() - 1);
+    for (size_t k = 0; k < points.size(); ++k) order_[size_t(fill[size_t(cell_of[k])]++)] = int(k);
+  }
+
+  // Index of and distance to the nearest point.
+  std::pair<size_t, double> nearest(const cv::Point2d& q) const {
+    const int cx = std::clamp(int((q.x - origin_.x) / cell_), 0, nx_ - 1);
+    const int cy = std::clamp(int((q.y - origin_.y) / cell_), 0, ny_ - 1);
+    double best2 = std::numeric_limits<double>::infinity();
+    size_t best = 0;
+    for (int ring = 0;; ++ring) {
+      for (int y = cy - ring; y <= cy + ring; ++y) {
+        if (y < 0 || y >= ny_) continue;
+        const bool edge_row = (y == cy - ring || y == cy + ring);
+        for (int x = cx - ring; x <= cx + ring; x += (edge_row ? 1 : 2 * ring)) {
+          if (x >= 0 && x < nx_) {
+            const int c = y * nx_ + x;
+            for (int k = start_[size_t(c)]; k < start_[size_t(c) + 1]; ++k) {
+              const cv::Point2d d = points_[size_t(order_[size_t(k)])] - q;
+              const double d2 = d.dot(d);
+              if (d2 < best2) best2 = d2, best = size_t(order_[size_t(k)]);
+            }
+          }
+          if (ring == 0) break;
+        }
+      }
+      // Every point outside the searched square is further than the square's inner margin; a
+      // side of the square at or past the grid's border has no points beyond it.
+      const double inf = std::numeric_limits<double>::infinity();
+      const double left = cx - ring <= 0 ? inf : q.x - (origin_.x + (cx - ring) * cell_);
+      const double right = cx + ring >= nx_ - 1 ? inf : origin_.x + (cx + ring + 1) * cell_ - q.x;
+      const double top = cy - ring <= 0 ? inf : q.y - (origin_.y + (cy - ring) * cell_);
+      const double bottom = cy + ring >= ny_ - 1 ? inf : origin_.y + (cy + ring + 1) * cell_ - q.y;
+      const double margin = std::min(std::min(left, right), std::min(top, bottom));
+      const bool covers_all = margin == inf;
+      if (covers_all || (best2 < inf && margin > 0 && margin * margin >= best2)) break;
+    }
+    return {best, std::sqrt(best2)};
+  }
+
+ private:
+  int cell_index(const cv::Point2d& p) const {
+    const int x = std::clamp(int((p.x - origin_.x) / cell_), 0, nx_ - 1);
+    const int y = std::clamp(int((p.y - origin_.y) / cell_), 0, ny_ - 1);
+    return y * nx_ + x;
+  }
+  const std::vector<cv::Point2d>& points_;
+  cv::Point2d origin_;
+  double cell_ = 1;
+  int nx_ = 1, ny_ = 1;
+  std::vector<int> start_, order_;
+};
+
+}  // namespace
+
+std::optional<EdgeShift> largest_min_distance_shift(const std::vector<cv::Point2d>& upper,
+                                                    const std::vector<cv::Point2d>& lower) {
+  if (upper.empty() || lower.empty()) return std::nullopt;
+  const NearestIndex index(lower);
+  // The paper's pseudo-code runs the inner loop over E_l with an index that is never reset, so
+  // only the first E_u point would see all of E_l. What it means, and what this does: every
+  // E_u point gets its own full search for its nearest E_l point.
+  EdgeShift best;
+  best.cost = -1;
+  for (size_t i = 0; i < upper.size(); ++i) {
+    const auto [j, d] = index.nearest(upper[i]);
+    if (d > best.cost) best = {i, j, upper[i], lower[j], d};
+  }
+  return best;
+}
+
+double summed_nearest_distance(const std::vector<cv::Point2d>& points, const cv::Point2d& shift,
+                               const std::vector<cv::Point2d>& targets) {
+  if (targets.empty()) return std::numeric_limits<double>::infinity();
+  const NearestIndex index(targets);
+  double sum = 0;
+  for (const cv::Point2d& p : points) sum += index.nearest(p + shift).second;
+  return sum;
+}
+
+std::optional<EdgeShift> refine_shift(const std::vector<cv::Point2d>& upper,
+                                      const std::vector<cv::Point2d>& lower,
+                                      const EdgeShift& initial, int k) {
+  if (upper.empty() || lower.empty() || initial.end_index >= lower.size()) return std::nullopt;
+  // Candidate ends: the k points of E_l nearest to the initial end (the paper's "neighbouring
+  // points"; by distance rather than by position along E_l, so E_l need not be ordered).
+  std::vector<size_t> candidates(lower.size());
+  std::iota(candidates.begin(), candidates.end(), size_t(0));
+  const size_t count = std::min(lower.size(), size_t(std::max(1, k)));
+  const cv::Point2d e0 = lower[initial.end_index];
+  auto d2 = [&](size_t a) {
+    const cv::Point2d d = lower[a] - e0;
+    return d.dot(d);
+  };
+  std::nth_element(candidates.begin(), candidates.begin() + long(count) - 1, candidates.end(),
+                   [&](size_t a, size_t b) { return d2(a) < d2(b); });
+  candidates.resize(count);
+  std::sort(candidates.begin(), candidates.end());
+  const NearestIndex index(lower);
+  EdgeShift best = initial;
+  best.cost = std::numeric_limits<double>::infinity();
+  for (size_t c : candidates) {
+    const cv::Point2d shift = lower[c] - initial.start;
+    double sum = 0;
+    for (const cv::Point2d& p : upper) {
+      sum += index.nearest(p + shift).second;
+      if (sum >= best.cost) break;  // cannot win any more
+    }
+    if (sum < best.cost) {
+      best.end_index = c;
+      best.end = lower[c];
+      best.cost = sum;
+    }
+  }
+  return best;
+}
+
+}  // namespace camruler::plane
