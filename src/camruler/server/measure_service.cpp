@@ -1,0 +1,175 @@
+#include "camruler/server/measure_service.h"
+
+#include "camruler/core/reference_spec.h"
+#include "camruler/detect/detector.h"
+#include "camruler/io/image_loader.h"
+#include "camruler/io/measure_json.h"
+
+#include <charconv>
+#include <cmath>
+#include <memory>
+#include <mutex>
+
+namespace camruler::server {
+namespace {
+
+std::optional<double> parse_number(const std::string& text) {
+  double value = 0;
+  const char* end = text.data() + text.size();
+  auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (ec != std::errc() || ptr != end || !std::isfinite(value)) return std::nullopt;
+  return value;
+}
+
+ApiReply bad_field(const std::string& field, const std::string& why) {
+  return api_error(400, "bad_field", "The field '" + field + "' " + why);
+}
+
+// Serialises calls into a detector shared by the worker threads.
+class SerializedDetector final : public detect::Detector {
+ public:
+  explicit SerializedDetector(detect::Detector& inner) : inner_(inner) {}
+  std::vector<detect::Detection> detect(const cv::Mat& bgr) override {
+    std::lock_guard lock(mutex_);
+    return inner_.detect(bgr);
+  }
+  const std::vector<std::string>& class_names() const override { return inner_.class_names(); }
+
+ private:
+  detect::Detector& inner_;
+  std::mutex mutex_;
+};
+
+int load_error_status(io::LoadErrorKind kind) {
+  switch (kind) {
+    case io::LoadErrorKind::kTooLarge:
+      return 413;
+    case io::LoadErrorKind::kNotAnImage:
+      return 415;
+    default:
+      return 400;
+  }
+}
+
+const char* load_error_code(io::LoadErrorKind kind) {
+  switch (kind) {
+    case io::LoadErrorKind::kEmpty:
+      return "empty_upload";
+    case io::LoadErrorKind::kTruncated:
+      return "truncated_image";
+    case io::LoadErrorKind::kTooLarge:
+      return "image_too_large";
+    case io::LoadErrorKind::kNotAnImage:
+      return "unsupported_media_type";
+    case io::LoadErrorKind::kNotFound:
+      break;
+  }
+  return "bad_image";
+}
+
+}  // namespace
+
+std::variant<MeasureRequest, ApiReply> parse_measure_fields(
+    const std::map<std::string, std::string>& fields, bool have_detector) {
+  MeasureRequest request;
+  std::string detector_choice = "auto";
+  for (const auto& [key, value] : fields) {
+    if (key == "reference") {
+      std::string error;
+      auto spec = parse_reference_spec(value, &error);
+      if (!spec) return bad_field(key, "is not a reference: " + error);
+      request.options.reference = *spec;
+    } else if (key == "units" || key == "unit") {
+      auto unit = parse_length_unit(value);
+      if (!unit) return bad_field(key, "must be mm, cm or in.");
+      request.unit = *unit;
+    } else if (key == "method") {
+      if (value == "plane")
+        request.options.method = measure::MeasureMethod::kPlane;
+      else if (value == "bbox")
+        request.options.method = measure::MeasureMethod::kBbox;
+      else
+        return bad_field(key, "must be plane or bbox.");
+    } else if (key == "detector") {
+      if (value != "auto" && value != "none" && value != "model")
+        return bad_field(key, "must be auto, none or model.");
+      detector_choice = value;
+    } else if (key == "object_height_mm") {
+      if (value.empty()) continue;  // the page's empty box: no height correction
+      auto height = parse_number(value);
+      if (!height || *height <= 0 || *height > 2000)
+        return bad_field(key, "must be a height in mm between 0 and 2000.");
+      request.options.object_height_mm = *height;
+    } else if (key == "min_confidence") {
+      auto gate = parse_number(value);
+      if (!gate || *gate < 0 || *gate > 1) return bad_field(key, "must be between 0 and 1.");
+      request.options.min_confidence = *gate;
+    } else {
+      return api_error(400, "bad_field",
+                       "Unknown field '" + key +
+                           "'; accepted: image, reference, units, method, detector, "
+                           "object_height_mm, min_confidence.");
+    }
+  }
+  if (detector_choice == "model" && !have_detector)
+    return api_error(400, "no_model",
+                     "No detection model is loaded; start the server with --model FILE or use "
+                     "detector=none.");
+  request.use_detector = have_detector && detector_choice != "none";
+  return request;
+}
+
+std::string measure_failure_hint(measure::MeasureFailure failure) {
+  using measure::MeasureFailure;
+  switch (failure) {
+    case MeasureFailure::kNone:
+      return "";
+    case MeasureFailure::kNoReference:
+      return "Lay the objects on a plain sheet of the chosen size, on a darker surface, with all "
+             "four corners of the sheet in the photo, and check the reference choice.";
+    case MeasureFailure::kLowConfidence:
+      return "Retake the photo with even light, less tilt and the sheet's edges clearly visible "
+             "(no shadow across them).";
+    case MeasureFailure::kMultipleReferences:
+      return "Keep only one reference sheet or card in the photo.";
+    case MeasureFailure::kPartialReference:
+      return "Part of the sheet is outside the photo: step back so that all four corners are in "
+             "view.";
+    case MeasureFailure::kInvalidOptions:
+      return "Check the reference, units and method.";
+  }
+  return "";
+}
+
+UploadHandler make_measure_handler(MeasureServiceOptions options) {
+  std::shared_ptr<detect::Detector> shared;
+  if (options.detector) shared = std::make_shared<SerializedDetector>(*options.detector);
+  return [options, shared](const Upload& upload) -> ApiReply {
+    auto parsed = parse_measure_fields(upload.fields, shared != nullptr);
+    if (auto* reply = std::get_if<ApiReply>(&parsed)) return *reply;
+    MeasureRequest request = std::get<MeasureRequest>(std::move(parsed));
+    if (request.use_detector) request.options.detector = shared.get();
+
+    io::LoadOptions load;
+    load.max_megapixels = options.max_megapixels;
+    auto decoded = io::decode_image(std::vector<uint8_t>(upload.bytes.begin(), upload.bytes.end()),
+                                    upload.name, load);
+    if (auto* error = std::get_if<io::LoadError>(&decoded))
+      return api_error(load_error_status(error->kind), load_error_code(error->kind),
+                       error->message);
+
+    const measure::MeasureReport report =
+        measure::measure_image(std::get<cv::Mat>(decoded), request.options);
+    ApiReply reply{200, io::measure_report_to_json(report, request.unit, upload.name)};
+    if (!report.ok()) {
+      reply.status = report.failure == measure::MeasureFailure::kInvalidOptions ? 400 : 422;
+      nlohmann::json& error = reply.body["error"];
+      if (!error.is_object()) error = {{"code", "measure_failed"}, {"message", report.message}};
+      error["status"] = reply.status;
+      error["hint"] = measure_failure_hint(report.failure);
+    }
+    return reply;
+  };
+}
+
+}  // namespace camruler::server
