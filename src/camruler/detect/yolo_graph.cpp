@@ -374,7 +374,9 @@ std::optional<PreparedYoloGraph> prepare_yolo_graph(const std::vector<uint8_t>& 
     prune_to_outputs(g, info.head_outputs);
   } else {
     // No per-scale head: accept an output that is already decoded, [N, 4 + nc, anchors].
-    const int nc = out_dims.size() == 3 && out_dims[1] > 4 ? int(out_dims[1] - 4) : 0;
+    // More anchors than channels: [1, 25200, 85] (YOLOv5, with objectness) is not this layout.
+    const bool decoded = out_dims.size() == 3 && out_dims[1] > 4 && out_dims[2] > out_dims[1];
+    const int nc = decoded ? int(out_dims[1] - 4) : 0;
     if (nc == 0 || (!info.names.empty() && int(info.names.size()) != nc)) {
       return fail(
           "the model is not a YOLOv8/YOLO11 detect export: no per-scale detect head was "

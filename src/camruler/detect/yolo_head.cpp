@@ -11,7 +11,9 @@ float sigmoid(float x) {
 }
 
 // Expected bin of a DFL distribution: sum_i i * softmax(logits)_i, with logits strided by step.
+// reg_max 1 means no DFL (Ultralytics uses nn.Identity): the value is the distance itself.
 float dfl_expectation(const float* logits, int reg_max, std::size_t step) {
+  if (reg_max == 1) return logits[0];
   float peak = logits[0];
   for (int i = 1; i < reg_max; ++i) peak = std::max(peak, logits[i * step]);
   float sum = 0, weighted = 0;

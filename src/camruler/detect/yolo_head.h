@@ -6,7 +6,7 @@
 //     the distance from the anchor to that box side, in units of the level's stride;
 //   channel 4 * reg_max + c: logit of class c.
 // The anchor of cell (x, y) is ((x + 0.5) * stride, (y + 0.5) * stride) in input pixels; a side's
-// distance is stride * sum_i i * softmax(logits)_i.
+// distance is stride * sum_i i * softmax(logits)_i (reg_max 1: stride * the value itself).
 #pragma once
 
 #include "camruler/detect/nms.h"

@@ -1,0 +1,204 @@
+// Builds small ONNX models in memory with the protobuf classes, for tests that must cover every
+// loading route without the real model files.
+#pragma once
+
+#include <onnx/onnx_pb.h>
+
+#include <cstdint>
+#include <initializer_list>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace camruler::detect::testing {
+
+class OnnxBuilder {
+ public:
+  explicit OnnxBuilder(int64_t opset) {
+    model_.set_ir_version(7);
+    model_.set_producer_name("camruler-test");
+    auto* op = model_.add_opset_import();
+    op->set_domain("");
+    op->set_version(opset);
+  }
+  onnx::GraphProto* graph() { return model_.mutable_graph(); }
+
+  void metadata(const std::string& key, const std::string& value) {
+    auto* p = model_.add_metadata_props();
+    p->set_key(key);
+    p->set_value(value);
+  }
+  void input(const std::string& name, std::initializer_list<int64_t> dims) {
+    value_info(graph()->add_input(), name, dims);
+  }
+  void output(const std::string& name, std::initializer_list<int64_t> dims) {
+    value_info(graph()->add_output(), name, dims);
+  }
+  void floats(const std::string& name, const std::vector<int64_t>& dims,
+              const std::vector<float>& values) {
+    auto* t = graph()->add_initializer();
+    t->set_name(name);
+    t->set_data_type(onnx::TensorProto::FLOAT);
+    for (int64_t d : dims) t->add_dims(d);
+    for (float v : values) t->add_float_data(v);
+  }
+  void ints(const std::string& name, const std::vector<int64_t>& values) {
+    auto* t = graph()->add_initializer();
+    t->set_name(name);
+    t->set_data_type(onnx::TensorProto::INT64);
+    t->add_dims(int64_t(values.size()));
+    for (int64_t v : values) t->add_int64_data(v);
+  }
+  onnx::NodeProto* node(const std::string& op, std::initializer_list<std::string> inputs,
+                        std::initializer_list<std::string> outputs) {
+    auto* n = graph()->add_node();
+    n->set_op_type(op);
+    n->set_name("node" + std::to_string(graph()->node_size()));
+    for (const auto& i : inputs) n->add_input(i);
+    for (const auto& o : outputs) n->add_output(o);
+    return n;
+  }
+  static void attr(onnx::NodeProto* n, const std::string& name, int64_t value) {
+    auto* a = n->add_attribute();
+    a->set_name(name);
+    a->set_type(onnx::AttributeProto::INT);
+    a->set_i(value);
+  }
+  static void attr(onnx::NodeProto* n, const std::string& name, std::vector<int64_t> values) {
+    auto* a = n->add_attribute();
+    a->set_name(name);
+    a->set_type(onnx::AttributeProto::INTS);
+    for (int64_t v : values) a->add_ints(v);
+  }
+  std::vector<uint8_t> bytes() const {
+    std::vector<uint8_t> out(model_.ByteSizeLong());
+    model_.SerializeToArray(out.data(), int(out.size()));
+    return out;
+  }
+
+ private:
+  static void value_info(onnx::ValueInfoProto* v, const std::string& name,
+                         std::initializer_list<int64_t> dims) {
+    v->set_name(name);
+    auto* t = v->mutable_type()->mutable_tensor_type();
+    t->set_elem_type(onnx::TensorProto::FLOAT);
+    for (int64_t d : dims) t->mutable_shape()->add_dim()->set_dim_value(d);
+  }
+  onnx::ModelProto model_;
+};
+
+// Options for fake_yolo_detect.
+struct FakeYoloSpec {
+  int64_t opset = 12;  // 12: Split with a 'split' attribute; >= 13: Split sizes as an input
+  int size = 128;      // the export's input side (a multiple of 32)
+  std::string task = "detect";
+  bool with_metadata = true;
+};
+
+// A model shaped like an Ultralytics YOLOv8 detect export with nc = 2 and reg_max = 2: three
+// levels (strides 8, 16, 32), each a box Conv and a class Conv joined by Concat(axis 1), flattened
+// by Reshape and joined by Concat(axis 2), then a decode baked for the export size (a fixed Reshape
+// and a broadcast Mul by per-anchor strides, which OpenCV 4.6 cannot run).
+// Weights: every level's feature is the mean of its s x s input patch; the DFL bins are uniform
+// (each side is half a stride from the cell center, so a box is exactly its cell); class 0 fires
+// only at stride 32 with logit 20 * mean - 15, class 1 never. So a white 32 x 32 cell on black
+// gives exactly one detection: that cell, class 0, score sigmoid(5).
+inline std::vector<uint8_t> fake_yolo_detect(const FakeYoloSpec& spec) {
+  constexpr int kRegMax = 2, kClasses = 2;
+  OnnxBuilder b(spec.opset);
+  if (spec.with_metadata) {
+    b.metadata("task", spec.task);
+    b.metadata("stride", "32");
+    b.metadata("imgsz", "[" + std::to_string(spec.size) + ", " + std::to_string(spec.size) + "]");
+    b.metadata("names", "{0: 'sheet', 1: \"it's\"}");
+  }
+  b.input("images", {1, 3, spec.size, spec.size});
+  const int strides[] = {8, 16, 32};
+  int64_t anchors = 0;
+  std::vector<std::string> flat;
+  for (int l = 0; l < 3; ++l) {
+    const int s = strides[l];
+    const std::string L = std::to_string(l);
+    b.floats("feat_w" + L, {1, 3, s, s}, std::vector<float>(3 * s * s, 1.0f / (3 * s * s)));
+    auto* conv = b.node("Conv", {"images", "feat_w" + L}, {"feat" + L});
+    OnnxBuilder::attr(conv, "kernel_shape", std::vector<int64_t>{s, s});
+    OnnxBuilder::attr(conv, "strides", std::vector<int64_t>{s, s});
+    b.floats("box_w" + L, {4 * kRegMax, 1, 1, 1}, std::vector<float>(4 * kRegMax, 0.0f));
+    b.floats("box_b" + L, {4 * kRegMax}, std::vector<float>(4 * kRegMax, 0.0f));
+    auto* box = b.node("Conv", {"feat" + L, "box_w" + L, "box_b" + L}, {"box" + L});
+    OnnxBuilder::attr(box, "kernel_shape", std::vector<int64_t>{1, 1});
+    const float w0 = l == 2 ? 20.0f : 0.0f;
+    b.floats("cls_w" + L, {kClasses, 1, 1, 1}, {w0, 0.0f});
+    b.floats("cls_b" + L, {kClasses}, {-15.0f, -15.0f});
+    auto* cls = b.node("Conv", {"feat" + L, "cls_w" + L, "cls_b" + L}, {"cls" + L});
+    OnnxBuilder::attr(cls, "kernel_shape", std::vector<int64_t>{1, 1});
+    auto* cat = b.node("Concat", {"box" + L, "cls" + L}, {"/model.22/Concat_" + L + "_output_0"});
+    OnnxBuilder::attr(cat, "axis", 1);
+    b.ints("flat_shape" + L, {1, 4 * kRegMax + kClasses, -1});
+    b.node("Reshape", {"/model.22/Concat_" + L + "_output_0", "flat_shape" + L}, {"flat" + L});
+    flat.push_back("flat" + L);
+    anchors += int64_t(spec.size / s) * (spec.size / s);
+  }
+  auto* joined = b.node("Concat", {flat[0], flat[1], flat[2]}, {"joined"});
+  OnnxBuilder::attr(joined, "axis", 2);
+  onnx::NodeProto* split = nullptr;
+  if (spec.opset >= 13) {
+    b.ints("split_sizes", {4 * kRegMax, kClasses});
+    split = b.node("Split", {"joined", "split_sizes"}, {"dfl", "logits"});
+  } else {
+    split = b.node("Split", {"joined"}, {"dfl", "logits"});
+    OnnxBuilder::attr(split, "split", std::vector<int64_t>{4 * kRegMax, kClasses});
+  }
+  OnnxBuilder::attr(split, "axis", 1);
+  b.ints("bins_shape", {1, 4, kRegMax, anchors});
+  b.node("Reshape", {"dfl", "bins_shape"}, {"bins"});
+  auto* mean = b.node("ReduceMean", {"bins"}, {"dist"});
+  OnnxBuilder::attr(mean, "axes", std::vector<int64_t>{2});
+  OnnxBuilder::attr(mean, "keepdims", 0);
+  b.floats("anchor_strides", {1, anchors}, std::vector<float>(std::size_t(anchors), 8.0f));
+  b.node("Mul", {"dist", "anchor_strides"}, {"boxes"});
+  b.node("Sigmoid", {"logits"}, {"scores"});
+  auto* out = b.node("Concat", {"boxes", "scores"}, {"output0"});
+  OnnxBuilder::attr(out, "axis", 1);
+  b.output("output0", {1, 4 + kClasses, anchors});
+  return b.bytes();
+}
+
+// A model whose output is already decoded, [1, 4 + 2, A] with A = size * size (one anchor per
+// pixel): box = the pixel itself (cx = x + 0.5, cy = y + 0.5, w = h = 1), class 0 score = the
+// pixel's gray value in [0, 1], class 1 score 0. Its Conv makes 4 + 2 + 1 channels and an unequal
+// Split with sizes given as an input (opset 13) drops the last one, which OpenCV 4.6 runs only
+// after the loader moves the sizes into the attribute.
+inline std::vector<uint8_t> fake_decoded_head(int size = 32) {
+  constexpr int kClasses = 2, kCh = 4 + kClasses;
+  OnnxBuilder b(13);
+  b.metadata("task", "detect");
+  b.metadata("names", "{0: 'dot', 1: 'none'}");
+  b.input("images", {1, 3, size, size});
+  std::vector<float> w((kCh + 1) * 3, 0.0f);
+  for (int c = 0; c < 3; ++c) w[4 * 3 + c] = 1.0f / 3;  // class 0 channel: gray value
+  b.floats("w", {kCh + 1, 3, 1, 1}, w);
+  auto* conv = b.node("Conv", {"images", "w"}, {"conv"});
+  OnnxBuilder::attr(conv, "kernel_shape", std::vector<int64_t>{1, 1});
+  b.ints("sizes", {kCh, 1});
+  auto* split = b.node("Split", {"conv", "sizes"}, {"kept", "dropped"});
+  OnnxBuilder::attr(split, "axis", 1);
+  b.ints("flat_shape", {1, kCh, size * size});
+  b.node("Reshape", {"kept", "flat_shape"}, {"flat"});
+  std::vector<float> grid(std::size_t(kCh) * size * size, 0.0f);
+  for (int y = 0; y < size; ++y) {
+    for (int x = 0; x < size; ++x) {
+      const std::size_t a = std::size_t(y) * size + x, n = std::size_t(size) * size;
+      grid[a] = x + 0.5f;
+      grid[n + a] = y + 0.5f;
+      grid[2 * n + a] = 1.0f;
+      grid[3 * n + a] = 1.0f;
+    }
+  }
+  b.floats("grid", {1, kCh, int64_t(size) * size}, grid);
+  b.node("Add", {"flat", "grid"}, {"output0"});
+  b.output("output0", {1, kCh, int64_t(size) * size});
+  return b.bytes();
+}
+
+}  // namespace camruler::detect::testing
