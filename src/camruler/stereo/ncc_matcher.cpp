@@ -213,7 +213,14 @@ StereoMatch match_in_right(const cv::Mat& left_gray, const cv::Mat& right_gray,
       const size_t n = v.size();
       return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
     };
-    disparity = median(in_d);
+    {
+      // A car's or person's nearest parts are its visible surface; the rest of the mode's
+      // cluster leans towards what shows behind it, hence an upper quantile, not the median.
+      std::vector<double> v = in_d;
+      std::sort(v.begin(), v.end());
+      const double q = std::clamp(options.foreground_quantile, 0.0, 1.0);
+      disparity = v[std::min(v.size() - 1, size_t(q * double(v.size() - 1) + 0.5))];
+    }
     row_offset = median(in_r);
     match.score = median(in_s);
     match.patches_used = int(in_d.size());

@@ -31,7 +31,9 @@ struct MatchOptions {
   // kPatches: a patch_grid x patch_grid grid over the central inner_fraction of the box.
   int patch_grid = 6;
   double inner_fraction = 0.8;
-  double min_patch_stddev = 4.0;  // grey levels; flatter patches match anywhere and are skipped
+  double min_patch_stddev = 4.0;
+  // kPatches: the disparity reported is this quantile of the patches in the mode's cluster.
+  double foreground_quantile = 0.75;  // grey levels; flatter patches match anywhere and are skipped
   // Templates larger than this (px) are first matched on a reduced pyramid level, then refined
   // at full resolution around the coarse peak (same result on textured objects, much faster).
   int coarse_above_px = 48;

@@ -1,0 +1,395 @@
+// `camruler eval stereo`: accuracy of the stereo pipeline on real and generated data.
+//
+//   --kitti DIR       KITTI object frames (image_2, image_3, calib, label_2): the labels' left 2D
+//                     boxes are the detections; each object's true distance is the median depth
+//                     of the labelled 3D box's visible surface (rays through the 2D box cast
+//                     onto the 3D box), not its centre, which lies up to half a car behind.
+//   --middlebury DIR  Middlebury 2014 scenes (im0, im1, disp0GT.pfm, mask0nocc.png): disparity
+//                     accuracy of the NCC matcher at a grid of sample points.
+//   --shared DIR      both, from DIR/data/kitti_dev and DIR/data/middlebury_dev.
+#include "command.h"
+#include "exit_codes.h"
+#include "stereo_common.h"
+
+#include "camruler/io/image_loader.h"
+#include "camruler/stereo/distance_model.h"
+#include "camruler/stereo/ncc_matcher.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+namespace camruler::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Options {
+  std::string kitti, middlebury, shared;
+  std::string method = "patches";
+  bool per_object = false;
+};
+
+double median_of(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// --- KITTI -------------------------------------------------------------------------------
+
+struct KittiObject {
+  std::string type;
+  double truncated = 0;
+  int occluded = 0;
+  cv::Rect2d box;              // left image, pixels
+  double h = 0, w = 0, l = 0;  // metres
+  cv::Vec3d location;          // bottom centre, reference camera frame, metres
+  double ry = 0;
+};
+
+std::vector<KittiObject> read_kitti_labels(const std::string& path) {
+  std::vector<KittiObject> objects;
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream s(line);
+    KittiObject o;
+    double alpha, x1, y1, x2, y2;
+    if (!(s >> o.type >> o.truncated >> o.occluded >> alpha >> x1 >> y1 >> x2 >> y2 >> o.h >> o.w >>
+          o.l >> o.location[0] >> o.location[1] >> o.location[2] >> o.ry))
+      continue;
+    if (o.type == "DontCare") continue;
+    o.box = cv::Rect2d(x1, y1, x2 - x1, y2 - y1);
+    objects.push_back(o);
+  }
+  return objects;
+}
+
+// P2 and P3 (3x4) of a KITTI calibration file.
+bool read_kitti_calib(const std::string& path, cv::Matx34d& p2, cv::Matx34d& p3) {
+  std::ifstream in(path);
+  std::string line;
+  int found = 0;
+  while (std::getline(in, line)) {
+    std::istringstream s(line);
+    std::string key;
+    s >> key;
+    cv::Matx34d* target = key == "P2:" ? &p2 : key == "P3:" ? &p3 : nullptr;
+    if (!target) continue;
+    for (int i = 0; i < 12; ++i) s >> (*target)(i / 4, i % 4);
+    found += bool(s);
+  }
+  return found == 2;
+}
+
+// Median depth (camera 2 frame) of the labelled 3D box where rays through the 2D box hit it.
+std::optional<double> visible_surface_depth(const KittiObject& o, const cv::Matx34d& p2) {
+  const double f = p2(0, 0), cx = p2(0, 2), cy = p2(1, 2);
+  // P2 = K [I | t]: camera 2 centre in the reference frame is -t.
+  const cv::Vec3d t(p2(0, 3) / f, p2(1, 3) / f, p2(2, 3));
+  const cv::Vec3d origin = -t;
+  const double c = std::cos(o.ry), s = std::sin(o.ry);
+  // Box frame: x along the length, y down, z along the width; origin at the bottom centre.
+  auto to_box = [&](const cv::Vec3d& v) {  // rotation by -ry about y
+    return cv::Vec3d(c * v[0] - s * v[2], v[1], s * v[0] + c * v[2]);
+  };
+  const cv::Vec3d lo(-o.l / 2, -o.h, -o.w / 2), hi(o.l / 2, 0, o.w / 2);
+  const cv::Vec3d origin_in_box = to_box(origin - o.location);
+  std::vector<double> depths;
+  constexpr int kGrid = 24;
+  for (int j = 0; j < kGrid; ++j)
+    for (int i = 0; i < kGrid; ++i) {
+      const double u = o.box.x + (i + 0.5) * o.box.width / kGrid;
+      const double v = o.box.y + (j + 0.5) * o.box.height / kGrid;
+      const cv::Vec3d dir((u - cx) / f, (v - cy) / f, 1.0);  // per unit of camera-2 depth
+      const cv::Vec3d d = to_box(dir);
+      double t0 = 0, t1 = 1e9;
+      bool hit = true;
+      for (int k = 0; k < 3 && hit; ++k) {
+        if (std::abs(d[k]) < 1e-12) {
+          hit = origin_in_box[k] >= lo[k] && origin_in_box[k] <= hi[k];
+          continue;
+        }
+        double a = (lo[k] - origin_in_box[k]) / d[k], b = (hi[k] - origin_in_box[k]) / d[k];
+        if (a > b) std::swap(a, b);
+        t0 = std::max(t0, a);
+        t1 = std::min(t1, b);
+        hit = t0 <= t1;
+      }
+      if (hit && t0 > 0) depths.push_back(t0);  // t is the camera-2 depth of the hit
+    }
+  if (depths.size() < 4) return std::nullopt;
+  return median_of(depths);
+}
+
+struct KittiRow {
+  std::string frame, type;
+  int occluded = 0;
+  double truncated = 0;
+  double truth_m = 0, center_m = 0, estimate_m = 0, disparity = 0, score = 0;
+  bool matched = false;
+  std::string reason;
+};
+
+int eval_kitti(const std::string& dir, const stereo::MatchOptions& match, bool per_object) {
+  const fs::path root(dir);
+  if (!fs::exists(root / "label_2")) {
+    std::cerr << "camruler eval stereo: " << dir << " has no label_2 folder (KITTI layout)\n";
+    return kExitInput;
+  }
+  std::vector<std::string> frames;
+  for (const auto& e : fs::directory_iterator(root / "label_2"))
+    if (e.path().extension() == ".txt") frames.push_back(e.path().stem().string());
+  std::sort(frames.begin(), frames.end());
+  std::vector<KittiRow> rows;
+  for (const std::string& id : frames) {
+    cv::Matx34d p2, p3;
+    if (!read_kitti_calib((root / "calib" / (id + ".txt")).string(), p2, p3)) {
+      std::cerr << "camruler eval stereo: " << id << ": calib lacks P2/P3, skipped\n";
+      continue;
+    }
+    auto find_image = [&](const char* sub) {
+      for (const char* ext : {".png", ".jpg"}) {
+        const fs::path p = root / sub / (id + ext);
+        if (fs::exists(p)) return p.string();
+      }
+      return std::string();
+    };
+    auto left = io::load_image(find_image("image_2")),
+         right = io::load_image(find_image("image_3"));
+    if (!std::holds_alternative<cv::Mat>(left) || !std::holds_alternative<cv::Mat>(right)) {
+      std::cerr << "camruler eval stereo: " << id << ": images unreadable, skipped\n";
+      continue;
+    }
+    cv::Mat lg, rg;
+    cv::cvtColor(std::get<cv::Mat>(left), lg, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(std::get<cv::Mat>(right), rg, cv::COLOR_BGR2GRAY);
+    const double f = p2(0, 0);
+    const double baseline_m = (p2(0, 3) - p3(0, 3)) / f;
+    const stereo::DistanceModel model = stereo::DistanceModel::pinhole(f, baseline_m * 1000);
+    for (const KittiObject& o : read_kitti_labels((root / "label_2" / (id + ".txt")).string())) {
+      KittiRow row;
+      row.frame = id;
+      row.type = o.type;
+      row.occluded = o.occluded;
+      row.truncated = o.truncated;
+      row.center_m = o.location[2] + p2(2, 3);
+      const auto truth = visible_surface_depth(o, p2);
+      if (!truth) continue;
+      row.truth_m = *truth;
+      const stereo::StereoMatch m = stereo::match_in_right(lg, rg, o.box, match);
+      row.matched = m.matched;
+      row.reason = m.reason;
+      row.score = m.score;
+      if (m.matched) {
+        row.disparity = m.disparity_px;
+        if (auto e = model.estimate(m.disparity_px, o.box.width, o.box.height))
+          row.estimate_m = e->distance_mm / 1000;
+        else
+          row.matched = false;
+      }
+      rows.push_back(row);
+    }
+  }
+  std::cout << "KITTI (" << dir << "): " << frames.size() << " frames, " << rows.size()
+            << " labelled objects, left boxes from label_2, NCC method "
+            << stereo::match_method_name(match.method) << ", pinhole Z = f B / d\n";
+  if (per_object) {
+    std::cout
+        << "frame   type        occ trunc  truth_m centre_m estimate_m disparity score acc%\n";
+    for (const KittiRow& r : rows) {
+      std::cout << r.frame << "  " << r.type
+                << std::string(std::max<size_t>(1, 12 - r.type.size()), ' ') << r.occluded << "   "
+                << fixed(r.truncated, 2) << "  " << fixed(r.truth_m, 2) << "    "
+                << fixed(r.center_m, 2) << "     ";
+      if (r.matched)
+        std::cout << fixed(r.estimate_m, 2) << "      " << fixed(r.disparity, 2) << "     "
+                  << fixed(r.score, 2) << "  "
+                  << fixed(stereo::accuracy_percent(r.estimate_m, r.truth_m), 1) << "\n";
+      else
+        std::cout << "unmatched: " << r.reason << "\n";
+    }
+  }
+  std::map<std::string, std::vector<double>> by_class;
+  std::vector<double> all, all_center;
+  int unmatched = 0;
+  for (const KittiRow& r : rows) {
+    if (!r.matched) {
+      ++unmatched;
+      continue;
+    }
+    const double acc = stereo::accuracy_percent(r.estimate_m, r.truth_m);
+    all.push_back(acc);
+    all_center.push_back(stereo::accuracy_percent(r.estimate_m, r.center_m));
+    by_class[r.type].push_back(acc);
+  }
+  auto mean = [](const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v) s += x;
+    return v.empty() ? std::nan("") : s / double(v.size());
+  };
+  std::cout << "class        objects  mean distance accuracy (visible surface)\n";
+  for (const auto& [type, v] : by_class)
+    std::cout << type << std::string(std::max<size_t>(1, 13 - type.size()), ' ') << v.size()
+              << "        " << fixed(mean(v), 2) << "%\n";
+  std::cout << "all          " << all.size() << "       " << fixed(mean(all), 2) << "%   (median "
+            << fixed(median_of(all), 2)
+            << "%; against the box centre instead: " << fixed(mean(all_center), 2) << "%)\n";
+  std::vector<double> visible;
+  for (const KittiRow& r : rows)
+    if (r.matched && r.occluded <= 1 && r.truncated < 0.5)
+      visible.push_back(stereo::accuracy_percent(r.estimate_m, r.truth_m));
+  std::cout << "visible      " << visible.size() << "       " << fixed(mean(visible), 2)
+            << "%   (objects not largely occluded, occluded 0-1, and truncated < 0.5)\n";
+  std::cout << "unmatched    " << unmatched << " (reported, not measured)\n";
+  return kExitOk;
+}
+
+// --- Middlebury ------------------------------------------------------------------------------
+
+std::optional<cv::Mat> read_pfm(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string kind;
+  int w = 0, h = 0;
+  double scale = 0;
+  if (!(in >> kind >> w >> h >> scale) || kind != "Pf" || w <= 0 || h <= 0) return std::nullopt;
+  in.get();
+  cv::Mat m(h, w, CV_32F);
+  for (int r = h - 1; r >= 0; --r)  // PFM rows run bottom to top
+    if (!in.read(reinterpret_cast<char*>(m.ptr<float>(r)), std::streamsize(w * sizeof(float))))
+      return std::nullopt;
+  if (scale > 0) {  // big-endian
+    for (int r = 0; r < h; ++r)
+      for (int c = 0; c < w; ++c) {
+        auto* b = reinterpret_cast<unsigned char*>(&m.at<float>(r, c));
+        std::swap(b[0], b[3]);
+        std::swap(b[1], b[2]);
+      }
+  }
+  return m;
+}
+
+int eval_middlebury(const std::string& dir, stereo::MatchOptions match) {
+  std::vector<fs::path> scenes;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (fs::exists(e.path() / "disp0GT.pfm")) scenes.push_back(e.path());
+  std::sort(scenes.begin(), scenes.end());
+  if (scenes.empty()) {
+    std::cerr << "camruler eval stereo: no Middlebury scenes (disp0GT.pfm) in " << dir << "\n";
+    return kExitInput;
+  }
+  match.method = stereo::MatchMethod::kWholeBox;
+  match.band_px = 1;
+  constexpr int kPatch = 21, kStep = 24;
+  std::cout << "Middlebury (" << dir << "): NCC disparity at sample points (" << kPatch << "x"
+            << kPatch << " px templates every " << kStep << " px, non-occluded, textured), gate "
+            << fixed(match.min_score, 2) << "\n";
+  std::cout
+      << "scene          points matched  mean |err| px  median px  within 1 px  within 0.5 px\n";
+  for (const fs::path& scene : scenes) {
+    const cv::Mat l = cv::imread((scene / "im0.png").string(), cv::IMREAD_GRAYSCALE);
+    const cv::Mat r = cv::imread((scene / "im1.png").string(), cv::IMREAD_GRAYSCALE);
+    const cv::Mat mask = cv::imread((scene / "mask0nocc.png").string(), cv::IMREAD_GRAYSCALE);
+    const auto gt = read_pfm((scene / "disp0GT.pfm").string());
+    if (l.empty() || r.empty() || !gt || gt->size() != l.size()) {
+      std::cerr << "camruler eval stereo: " << scene << ": unreadable images or ground truth\n";
+      continue;
+    }
+    int points = 0, matched = 0, within1 = 0, within05 = 0;
+    std::vector<double> errors;
+    for (int y = kPatch; y + kPatch < l.rows; y += kStep)
+      for (int x = kPatch; x + kPatch < l.cols; x += kStep) {
+        const float d = gt->at<float>(y, x);
+        if (!std::isfinite(d) || d <= 0) continue;
+        if (!mask.empty() && mask.at<uchar>(y, x) != 255) continue;
+        const cv::Rect2d box(x - kPatch / 2, y - kPatch / 2, kPatch, kPatch);
+        cv::Scalar mean, sd;
+        cv::meanStdDev(l(cv::Rect(box)), mean, sd);
+        if (sd[0] < 4) continue;  // flat: no texture to match
+        ++points;
+        const stereo::StereoMatch m = stereo::match_in_right(l, r, box, match);
+        if (!m.matched) continue;
+        ++matched;
+        const double err = std::abs(m.disparity_px - d);
+        errors.push_back(err);
+        within1 += err <= 1;
+        within05 += err <= 0.5;
+      }
+    double mean_err = 0;
+    for (double e : errors) mean_err += e;
+    mean_err = errors.empty() ? std::nan("") : mean_err / double(errors.size());
+    const std::string name = scene.filename().string();
+    std::cout << name << std::string(std::max<size_t>(1, 15 - name.size()), ' ') << points << "    "
+              << matched << "      " << fixed(mean_err, 2) << "           "
+              << fixed(median_of(errors), 2) << "       "
+              << fixed(100.0 * within1 / std::max(1, matched), 1) << "%       "
+              << fixed(100.0 * within05 / std::max(1, matched), 1) << "%\n";
+  }
+  return kExitOk;
+}
+
+RunFn setup_eval_stereo(CLI::App& sub) {
+  auto o = std::make_shared<Options>();
+  sub.add_option("--kitti", o->kitti, "KITTI object folder (image_2 image_3 calib label_2)");
+  sub.add_option("--middlebury", o->middlebury, "folder of Middlebury 2014 scenes");
+  sub.add_option("--shared", o->shared,
+                 "shared data folder: uses data/kitti_dev, data/middlebury_dev");
+  sub.add_option("--method", o->method, "NCC matching on KITTI: patches or box (the paper's)")
+      ->capture_default_str();
+  sub.add_flag("--per-object", o->per_object, "print every KITTI object");
+  return [o] {
+    std::string kitti = o->kitti, middlebury = o->middlebury;
+    if (!o->shared.empty()) {
+      if (kitti.empty()) kitti = (fs::path(o->shared) / "data" / "kitti_dev").string();
+      if (middlebury.empty())
+        middlebury = (fs::path(o->shared) / "data" / "middlebury_dev").string();
+    }
+    if (kitti.empty() && middlebury.empty()) {
+      std::cerr << "camruler eval stereo: give --kitti, --middlebury or --shared.\n";
+      return int(kExitUsage);
+    }
+    stereo::MatchOptions match;
+    if (o->method == "box")
+      match.method = stereo::MatchMethod::kWholeBox;
+    else if (o->method == "patches")
+      match.method = stereo::MatchMethod::kPatches;
+    else {
+      std::cerr << "camruler eval stereo: --method is patches or box.\n";
+      return int(kExitUsage);
+    }
+    match.band_px = 2;
+    int rc = kExitOk;
+    if (!kitti.empty()) {
+      if (!fs::exists(kitti)) {
+        std::cerr << "camruler eval stereo: " << kitti << " does not exist\n";
+        return int(kExitInput);
+      }
+      rc = std::max(rc, eval_kitti(kitti, match, o->per_object));
+    }
+    if (!middlebury.empty()) {
+      if (!fs::exists(middlebury)) {
+        std::cerr << "camruler eval stereo: " << middlebury << " does not exist\n";
+        return int(kExitInput);
+      }
+      std::cout << "\n";
+      rc = std::max(rc, eval_middlebury(middlebury, match));
+    }
+    return rc;
+  };
+}
+
+const bool registered = register_command(
+    {"eval stereo", "Stereo accuracy on KITTI, Middlebury and generated stereo scenes",
+     &setup_eval_stereo});
+
+}  // namespace
+}  // namespace camruler::app
