@@ -116,6 +116,7 @@ struct LightPrep {
   cv::Point2d glare_center;
   double glare_sigma = 1, glare_amp = 0;
   double cam_height = 1;
+  double tan_cone = 0;  // half-angle of the soft-shadow cone
   bool shadows = true;
   std::vector<std::array<cv::Vec3d, 8>> jitter;  // soft-shadow light directions, a few sets
 };
@@ -279,6 +280,7 @@ LightPrep prepare_light(const SceneSpec& spec) {
   const cv::Vec3d ea = cv::normalize(l.dir.cross(ref));
   const cv::Vec3d eb = l.dir.cross(ea);
   const double tan_cone = std::tan(cone_deg * CV_PI / 180);
+  l.tan_cone = tan_cone;
   for (int set = 0; set < 4; ++set) {
     std::array<cv::Vec3d, 8> dirs;
     for (int k = 0; k < 8; ++k) {
@@ -306,7 +308,7 @@ BoxPrep prepare_box(const BoxObject& box, const LightPrep& light, const PinholeC
   b.shadow_a = {b.cx, b.cy};
   // The shadow falls away from the light: a point p is shaded when p + t * dir meets the box.
   b.shadow_b = {b.cx - d[0] * reach, b.cy - d[1] * reach};
-  b.shadow_r = std::hypot(b.hl, b.hw) + b.h * 0.3 + 2;  // margin for the jittered cone
+  b.shadow_r = std::hypot(b.hl, b.hw) + reach * light.tan_cone + 2;  // jittered cone margin
   // Without distortion the projected corners bound the box exactly; with distortion straight
   // edges bend, so the bounds get a margin. A box partly behind the camera is never skipped.
   PinholeCamera ideal = cam;
