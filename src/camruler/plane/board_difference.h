@@ -17,7 +17,7 @@
 namespace camruler::plane {
 
 struct BoardDifferenceOptions {
-  double threshold = 0.2;     // colour distance / local light-dark contrast that marks an object
+  double threshold = 0.12;    // colour distance / local light-dark contrast that marks an object
   double edge_band_px = 1.8;  // near a square edge any mix of dark and light is expected
   int coarse_max_side_px =
       1100;                   // whole-board pass on a reduced copy; objects refined at full size

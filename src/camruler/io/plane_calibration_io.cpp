@@ -1,0 +1,176 @@
+#include "camruler/io/plane_calibration_io.h"
+
+#include <opencv2/core.hpp>
+
+#include <filesystem>
+
+namespace camruler::io {
+namespace {
+
+constexpr const char* kFormat = "camruler-plane-1";
+
+template <int R, int C>
+bool read_matx(const cv::FileNode& node, cv::Matx<double, R, C>& out) {
+  if (node.empty()) return false;
+  cv::Mat m;
+  node >> m;
+  if (m.rows * m.cols != R * C) return false;
+  m.convertTo(m, CV_64F);
+  out = cv::Matx<double, R, C>(m.reshape(1, R));
+  return true;
+}
+
+// Local copies of plane's names: io links below plane in the static link order, so it uses only
+// plane's types, not its functions.
+const char* corner_name(plane::OriginCorner c) {
+  static const char* names[] = {"tl", "tr", "br", "bl"};
+  return names[int(c)];
+}
+
+plane::OriginCorner corner_from(const std::string& name) {
+  for (int k = 0; k < 4; ++k)
+    if (name == corner_name(plane::OriginCorner(k))) return plane::OriginCorner(k);
+  return plane::OriginCorner::kTopLeft;
+}
+
+}  // namespace
+
+std::string write_plane_calibration(const std::string& path, const plane::PlaneCalibration& c) {
+  try {
+    cv::FileStorage fs;
+    if (!fs.open(path, cv::FileStorage::WRITE)) return "cannot write " + path;
+    fs << "format" << kFormat;
+    fs << "image_width" << c.image_size.width << "image_height" << c.image_size.height;
+    fs << "board_inner_cols" << c.board.inner_cols << "board_inner_rows" << c.board.inner_rows;
+    fs << "square_mm" << c.board.square_mm;
+    fs << "origin" << corner_name(c.origin) << "x_clockwise" << int(c.x_clockwise);
+    fs << "finder" << c.finder;
+    fs << "plane_from_image" << cv::Mat(c.plane_from_image);
+    fs << "mm_per_px" << c.mm_per_px;
+    fs << "origin_in_image" << c.origin_in_image;
+    fs << "board_width_mm" << c.board_size_mm.width << "board_height_mm" << c.board_size_mm.height;
+    fs << "corners_along_x" << c.corners_along_x << "corners_along_y" << c.corners_along_y;
+    cv::Mat corners(int(c.corners_in_image.size()), 2, CV_64F);
+    for (size_t k = 0; k < c.corners_in_image.size(); ++k) {
+      corners.at<double>(int(k), 0) = c.corners_in_image[k].x;
+      corners.at<double>(int(k), 1) = c.corners_in_image[k].y;
+    }
+    fs << "corners_in_image" << corners;
+    fs << "rms_mm" << c.rms_mm << "up_sign" << c.up_sign;
+    if (c.pose) {
+      fs << "camera_matrix" << cv::Mat(c.pose->camera_matrix);
+      fs << "distortion_coefficients" << cv::Mat(c.pose->distortion, true);
+      fs << "rotation_cam_from_plane" << cv::Mat(c.pose->rotation_cam_from_plane);
+      fs << "translation_cam_from_plane" << cv::Mat(c.pose->translation_cam_from_plane);
+      fs << "pose_from_given_intrinsics" << int(c.pose->from_given_intrinsics);
+      fs << "tilt_deg" << c.pose->tilt_deg;
+    }
+    fs.release();
+  } catch (const cv::Exception& e) {
+    return "cannot write " + path + ": " + e.what();
+  }
+  return "";
+}
+
+std::variant<plane::PlaneCalibration, std::string> read_plane_calibration(const std::string& path) {
+  if (!std::filesystem::exists(path))
+    return "the plane calibration file " + path + " does not exist";
+  try {
+    cv::FileStorage fs(path, cv::FileStorage::READ);
+    if (!fs.isOpened()) return path + " is not a readable YAML/XML file";
+    std::string format;
+    fs["format"] >> format;
+    if (format != kFormat)
+      return path +
+             " is not a camruler plane calibration (make one with `camruler plane calibrate`)";
+    plane::PlaneCalibration c;
+    fs["image_width"] >> c.image_size.width;
+    fs["image_height"] >> c.image_size.height;
+    fs["board_inner_cols"] >> c.board.inner_cols;
+    fs["board_inner_rows"] >> c.board.inner_rows;
+    fs["square_mm"] >> c.board.square_mm;
+    std::string origin;
+    fs["origin"] >> origin;
+    c.origin = corner_from(origin);
+    int clockwise = 1;
+    fs["x_clockwise"] >> clockwise;
+    c.x_clockwise = clockwise != 0;
+    fs["finder"] >> c.finder;
+    if (!read_matx(fs["plane_from_image"], c.plane_from_image))
+      return path + " has no valid plane_from_image homography";
+    fs["mm_per_px"] >> c.mm_per_px;
+    fs["origin_in_image"] >> c.origin_in_image;
+    fs["board_width_mm"] >> c.board_size_mm.width;
+    fs["board_height_mm"] >> c.board_size_mm.height;
+    fs["corners_along_x"] >> c.corners_along_x;
+    fs["corners_along_y"] >> c.corners_along_y;
+    cv::Mat corners;
+    fs["corners_in_image"] >> corners;
+    if (!corners.empty() && corners.cols == 2) {
+      corners.convertTo(corners, CV_64F);
+      for (int r = 0; r < corners.rows; ++r)
+        c.corners_in_image.emplace_back(corners.at<double>(r, 0), corners.at<double>(r, 1));
+    }
+    fs["rms_mm"] >> c.rms_mm;
+    fs["up_sign"] >> c.up_sign;
+    if (c.up_sign != 1) c.up_sign = -1;
+    if (c.image_size.area() <= 0 || !c.board.valid() || c.corners_along_x < 2 ||
+        c.corners_along_y < 2)
+      return path + " is incomplete (image size, board or corner counts missing)";
+    plane::CameraPose pose;
+    if (read_matx(fs["camera_matrix"], pose.camera_matrix) &&
+        read_matx(fs["rotation_cam_from_plane"], pose.rotation_cam_from_plane)) {
+      cv::Matx31d t;
+      if (!read_matx(fs["translation_cam_from_plane"], t))
+        return path + " has a pose without translation";
+      pose.translation_cam_from_plane = {t(0), t(1), t(2)};
+      cv::Mat d;
+      fs["distortion_coefficients"] >> d;
+      if (!d.empty()) {
+        d.convertTo(d, CV_64F);
+        pose.distortion.assign(d.begin<double>(), d.end<double>());
+      }
+      int given = 0;
+      fs["pose_from_given_intrinsics"] >> given;
+      pose.from_given_intrinsics = given != 0;
+      fs["tilt_deg"] >> pose.tilt_deg;
+      c.pose = pose;
+    }
+    return c;
+  } catch (const cv::Exception& e) {
+    return path + " could not be parsed: " + e.what();
+  }
+}
+
+std::variant<plane::CameraIntrinsics, std::string> read_camera_intrinsics(const std::string& path) {
+  if (!std::filesystem::exists(path)) return "the intrinsics file " + path + " does not exist";
+  try {
+    cv::FileStorage fs(path, cv::FileStorage::READ);
+    if (!fs.isOpened()) return path + " is not a readable YAML/XML file";
+    plane::CameraIntrinsics in;
+    const char* k_keys[] = {"camera_matrix", "M1", "K"};
+    const char* d_keys[] = {"distortion_coefficients", "D1", "D"};
+    bool found = false;
+    for (int i = 0; i < 3 && !found; ++i) {
+      found = read_matx(fs[k_keys[i]], in.camera_matrix);
+      if (found) {
+        cv::Mat d;
+        fs[d_keys[i]] >> d;
+        if (!d.empty()) {
+          d.convertTo(d, CV_64F);
+          in.distortion.assign(d.begin<double>(), d.end<double>());
+        }
+      }
+    }
+    if (!found) return path + " has no camera_matrix (make one with `camruler calibrate`)";
+    if (in.camera_matrix(0, 0) <= 0 || in.camera_matrix(1, 1) <= 0)
+      return path + " has an invalid camera_matrix";
+    fs["image_width"] >> in.image_size.width;
+    fs["image_height"] >> in.image_size.height;
+    return in;
+  } catch (const cv::Exception& e) {
+    return path + " could not be parsed: " + e.what();
+  }
+}
+
+}  // namespace camruler::io

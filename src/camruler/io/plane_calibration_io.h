@@ -1,0 +1,27 @@
+// Work-plane calibrations (camruler plane calibrate) in OpenCV FileStorage files (YAML, or XML by
+// the extension), so that a fixed camera is calibrated once. Keys: format ("camruler-plane-1"),
+// image_width, image_height, board_inner_cols, board_inner_rows, square_mm, origin ("tl" ...),
+// x_clockwise, finder, plane_from_image (3x3), mm_per_px, origin_in_image, board_width_mm,
+// board_height_mm, corners_along_x, corners_along_y, corners_in_image (N x 2), rms_mm, up_sign,
+// and when the pose is known: camera_matrix, distortion_coefficients, rotation_cam_from_plane,
+// translation_cam_from_plane, pose_from_given_intrinsics, tilt_deg.
+//
+// Camera intrinsics are read from `camruler calibrate`'s files (OpenCV calibration sample keys
+// camera_matrix, distortion_coefficients, image_width, image_height), or M1/D1 of a stereo file.
+#pragma once
+
+#include "camruler/plane/board_calibration.h"
+
+#include <string>
+#include <variant>
+
+namespace camruler::io {
+
+// Returns an error sentence, or an empty string on success.
+std::string write_plane_calibration(const std::string& path,
+                                    const plane::PlaneCalibration& calibration);
+std::variant<plane::PlaneCalibration, std::string> read_plane_calibration(const std::string& path);
+
+std::variant<plane::CameraIntrinsics, std::string> read_camera_intrinsics(const std::string& path);
+
+}  // namespace camruler::io

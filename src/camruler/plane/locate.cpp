@@ -1,0 +1,234 @@
+#include "camruler/plane/locate.h"
+
+#include "camruler/plane/edge_shift.h"
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <chrono>
+#include <cmath>
+
+namespace camruler::plane {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+cv::Point2d centroid(const cv::Mat& mask, const cv::Point& offset) {
+  const cv::Moments m = cv::moments(mask, true);
+  if (m.m00 <= 0) return cv::Point2d(offset);
+  return {offset.x + m.m10 / m.m00, offset.y + m.m01 / m.m00};
+}
+
+// Area centroid of a polygon (shoelace); the mean of its points if degenerate.
+cv::Point2d polygon_centroid(const std::vector<cv::Point2d>& poly) {
+  double a = 0, cx = 0, cy = 0;
+  for (size_t k = 0; k < poly.size(); ++k) {
+    const cv::Point2d& p = poly[k];
+    const cv::Point2d& q = poly[(k + 1) % poly.size()];
+    const double c = p.x * q.y - q.x * p.y;
+    a += c, cx += (p.x + q.x) * c, cy += (p.y + q.y) * c;
+  }
+  if (std::abs(a) < 1e-12) {
+    cv::Point2d m(0, 0);
+    for (const auto& p : poly) m += p;
+    return m * (1.0 / std::max<size_t>(1, poly.size()));
+  }
+  return {cx / (3 * a), cy / (3 * a)};
+}
+
+std::vector<cv::Point> outline(const cv::Mat& mask, const cv::Point& offset) {
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  if (contours.empty()) return {};
+  size_t best = 0;
+  for (size_t k = 1; k < contours.size(); ++k)
+    if (contours[k].size() > contours[best].size()) best = k;
+  for (cv::Point& p : contours[best]) p += offset;
+  return contours[best];
+}
+
+// Footprint guess: the top face's outline brought down onto the plane from height h.
+std::optional<Cuboid> footprint_start(const PlaneCalibration& cal,
+                                      const std::vector<cv::Point>& top, double h) {
+  std::vector<cv::Point2f> on_plane;
+  for (const cv::Point& p : top) {
+    const auto q = plane_point_at_height(cal, cv::Point2d(p), h);
+    if (!q) return std::nullopt;
+    on_plane.emplace_back(float(q->x), float(q->y));
+  }
+  if (on_plane.size() < 5) return std::nullopt;
+  const cv::RotatedRect r = cv::minAreaRect(on_plane);
+  Cuboid c;
+  c.center_in_plane = r.center;
+  c.length_mm = std::max(1.0f, r.size.width);
+  c.width_mm = std::max(1.0f, r.size.height);
+  c.yaw_rad = r.angle * CV_PI / 180.0;
+  c.height_mm = h;
+  return c;
+}
+
+}  // namespace
+
+std::optional<cv::Point2d> plane_point_at_height(const PlaneCalibration& cal,
+                                                 const cv::Point2d& pixel, double height_mm) {
+  if (!cal.pose) return std::nullopt;
+  const CameraPose& pose = *cal.pose;
+  cv::Point2d px = pixel;
+  if (!pose.distortion.empty()) {
+    std::vector<cv::Point2d> in{pixel}, out;
+    cv::undistortPoints(in, out, cv::Mat(pose.camera_matrix), pose.distortion, cv::noArray(),
+                        cv::Mat(pose.camera_matrix));
+    px = out[0];
+  }
+  const cv::Matx33d rt = pose.rotation_cam_from_plane.t();
+  const cv::Vec3d ray = rt * (pose.camera_matrix.inv() * cv::Vec3d(px.x, px.y, 1));
+  const cv::Vec3d eye = -(rt * pose.translation_cam_from_plane);
+  const double z = cal.up_sign * height_mm;
+  if (std::abs(ray[2]) < 1e-12) return std::nullopt;
+  const double t = (z - eye[2]) / ray[2];
+  if (t <= 0) return std::nullopt;
+  return cv::Point2d(eye[0] + t * ray[0], eye[1] + t * ray[1]);
+}
+
+LocateReport locate_objects(const PlaneCalibration& cal, const cv::Mat& bgr,
+                            const LocateOptions& options,
+                            const std::vector<detect::Detection>* detections) {
+  const auto t_start = Clock::now();
+  LocateReport report;
+  report.pose_known = cal.pose.has_value();
+  report.pose_from_given_intrinsics = cal.pose && cal.pose->from_given_intrinsics;
+  std::vector<FoundObject> found;
+  std::vector<const detect::Detection*> found_from;
+  auto t = Clock::now();
+  if (detections) {
+    report.object_finder = "detector";
+    if (bgr.size() != cal.image_size) {
+      report.reason = "the plane calibration was made for another image size";
+      return report;
+    }
+    const auto model = estimate_board_appearance(cal, bgr);
+    if (!model) {
+      report.reason = "the board's squares could not be sampled";
+      return report;
+    }
+    for (const detect::Detection& d : *detections) {
+      FoundObject o = object_in_box(cal, *model, bgr, cv::Rect(d.box_in_image), options.finding);
+      if (o.contour.empty()) continue;
+      found.push_back(std::move(o));
+      found_from.push_back(&d);
+    }
+  } else {
+    BoardDifferenceReport diff = find_objects_on_board(cal, bgr, options.finding);
+    if (!diff.reason.empty()) {
+      report.reason = diff.reason;
+      return report;
+    }
+    found = std::move(diff.objects);
+    found_from.assign(found.size(), nullptr);
+  }
+  report.timings.find_ms = ms_since(t);
+
+  for (size_t n = 0; n < found.size(); ++n) {
+    const FoundObject& f = found[n];
+    LocatedObject o;
+    o.id = int(n) + 1;
+    o.box_in_image = f.box_in_image;
+    if (found_from[n]) {
+      o.class_name = found_from[n]->class_name;
+      o.score = found_from[n]->score;
+    }
+    o.silhouette = f.contour;
+    if (f.touches_board_edge) o.warnings.push_back("partly outside the board");
+    if (f.touches_image_border) o.warnings.push_back("touches the image border");
+    o.naive_center_in_image = centroid(f.mask, f.box_in_image.tl());
+    o.naive_center_mm = plane_from_pixel(cal, o.naive_center_in_image);
+    const cv::Point2d box_center(f.box_in_image.x + (f.box_in_image.width - 1) * 0.5,
+                                 f.box_in_image.y + (f.box_in_image.height - 1) * 0.5);
+    o.box_center_mm = plane_from_pixel(cal, box_center);
+    o.ratio_center_mm = plane_from_pixel_ratio(cal, o.naive_center_in_image);
+
+    // Image direction of the plane's normal at the object.
+    std::optional<cv::Point2d> up;
+    if (cal.pose) {
+      const auto above = pixel_from_plane(cal, {o.naive_center_mm.x, o.naive_center_mm.y, 10.0});
+      const auto below = pixel_from_plane(cal, {o.naive_center_mm.x, o.naive_center_mm.y, 0.0});
+      if (above && below && cv::norm(*above - *below) > 1e-6)
+        up = (*above - *below) / cv::norm(*above - *below);
+    }
+    t = Clock::now();
+    FaceSegmentation faces;
+    if (up) {
+      faces = segment_faces(bgr(f.box_in_image), f.mask, f.box_in_image.tl(), *up, options.faces);
+    } else {
+      faces.top_mask = f.mask.clone();
+      faces.note = "no camera pose: the direction of the sides is unknown";
+    }
+    report.timings.segment_ms += ms_since(t);
+    o.top_face = outline(faces.top_mask, f.box_in_image.tl());
+    o.upper_edge = faces.upper_edge;
+    o.lower_edge = faces.lower_edge;
+
+    t = Clock::now();
+    std::optional<cv::Point2d> v_ul;
+    if (faces.has_visible_side) {
+      if (auto initial = largest_min_distance_shift(faces.upper_edge, faces.lower_edge)) {
+        if (auto refined = refine_shift(faces.upper_edge, faces.lower_edge, *initial, options.k)) {
+          v_ul = refined->vector();
+          o.shift_start_in_image = refined->start;
+          o.shift_end_in_image = refined->end;
+        }
+      }
+    }
+    if (v_ul) {
+      if (options.anchor == CorrectionAnchor::kTopFace) {
+        std::vector<cv::Point2d> shifted;
+        for (const cv::Point& p : o.top_face)
+          shifted.push_back(plane_from_pixel(cal, cv::Point2d(p) + *v_ul));
+        o.corrected_center_mm = polygon_centroid(shifted);
+        o.corrected_center_in_image = centroid(faces.top_mask, f.box_in_image.tl()) + *v_ul;
+      } else {
+        o.corrected_center_in_image = o.naive_center_in_image + 0.5 * *v_ul;
+        o.corrected_center_mm = plane_from_pixel(cal, *o.corrected_center_in_image);
+      }
+    } else {
+      o.warnings.push_back(faces.note.empty() ? "no shift between top face and sides" : faces.note);
+    }
+    report.timings.correct_ms += ms_since(t);
+
+    if (options.fit_cuboid && cal.pose) {
+      t = Clock::now();
+      std::vector<Cuboid> starts;
+      if (v_ul && o.shift_start_in_image) {
+        // Height guess from V_ul: image length of 1 mm of height at the object.
+        const auto a =
+            pixel_from_plane(cal, {o.corrected_center_mm->x, o.corrected_center_mm->y, 0});
+        const auto b =
+            pixel_from_plane(cal, {o.corrected_center_mm->x, o.corrected_center_mm->y, 1});
+        if (a && b && cv::norm(*b - *a) > 1e-6) {
+          if (auto s = footprint_start(cal, o.top_face, cv::norm(*v_ul) / cv::norm(*b - *a)))
+            starts.push_back(*s);
+        }
+      }
+      for (double h : {15.0, 40.0})
+        if (auto s = footprint_start(cal, o.top_face.empty() ? o.silhouette : o.top_face, h))
+          starts.push_back(*s);
+      const CuboidFitReport fit =
+          fit_cuboid(cal, o.silhouette, o.upper_edge, starts, options.cuboid);
+      if (fit.cuboid) {
+        o.cuboid = fit.cuboid;
+        o.cuboid_rms_px = fit.rms_px;
+        if (!fit.reliable) o.warnings.push_back(fit.reason);
+      }
+      report.timings.cuboid_ms += ms_since(t);
+    }
+    o.reliable = o.warnings.empty();
+    report.objects.push_back(std::move(o));
+  }
+  report.timings.total_ms = ms_since(t_start);
+  return report;
+}
+
+}  // namespace camruler::plane

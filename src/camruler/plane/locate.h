@@ -1,0 +1,87 @@
+// M-Calib localization on a calibrated work plane: per object, the naive centre (silhouette
+// centre mapped to the plane), the paper's corrected centre (top face shifted by V_ul from
+// Algorithms 1 and 2) and, with the camera pose, a fitted cuboid's centre and size.
+//
+//   auto cal = camruler::io::load_plane_calibration("plane.yaml");   // or plane::calibrate_board
+//   camruler::plane::LocateReport report = camruler::plane::locate_objects(*cal, bgr, {});
+//   for (const auto& o : report.objects) use(o.corrected_center_mm.value_or(o.naive_center_mm));
+//
+// The one library call behind `camruler locate` and the web app's POST /api/locate.
+#pragma once
+
+#include "camruler/detect/detector.h"
+#include "camruler/plane/board_calibration.h"
+#include "camruler/plane/board_difference.h"
+#include "camruler/plane/cuboid_fit.h"
+#include "camruler/plane/face_segmentation.h"
+
+#include <opencv2/core.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace camruler::plane {
+
+// Where the paper's shift is applied. The issue summarises M-Calib as "the top-face centre
+// shifted by half of V_ul"; for a box, the image of its footprint centre is the top face shifted
+// by all of V_ul, and the silhouette's centre (top and sides together, what a detection box
+// gives) shifted by half of it. kTopFace shifts the top face's outline by V_ul and takes its
+// centroid on the plane (exact for a box under perspective); kSilhouetteHalf is the literal
+// reading with the silhouette centre, kept for comparison.
+enum class CorrectionAnchor { kTopFace, kSilhouetteHalf };
+
+struct LocateOptions {
+  BoardDifferenceOptions finding;
+  FaceSegmentationOptions faces;
+  int k = 200;  // Algorithm 2's number of candidate ends
+  CorrectionAnchor anchor = CorrectionAnchor::kTopFace;
+  bool fit_cuboid = true;  // needs a camera pose (given intrinsics, or estimated from the board)
+  CuboidFitOptions cuboid;
+};
+
+struct LocatedObject {
+  int id = 0;
+  cv::Rect box_in_image;
+  std::string class_name = "object";
+  float score = 1;                                  // the detector's, 1 without a detector
+  std::vector<cv::Point> silhouette;                // image pixels
+  std::vector<cv::Point> top_face;                  // S_u's outline, image pixels
+  std::vector<cv::Point2d> upper_edge, lower_edge;  // E_u, E_l
+  cv::Point2d naive_center_in_image;
+  cv::Point2d naive_center_mm;  // silhouette centre mapped to the plane
+  cv::Point2d box_center_mm;    // detection box centre mapped to the plane
+  cv::Point2d ratio_center_mm;  // the paper's P_r = (P - O_r) r of the silhouette centre
+  std::optional<cv::Point2d> shift_start_in_image, shift_end_in_image;  // V_ul
+  std::optional<cv::Point2d> corrected_center_in_image;
+  std::optional<cv::Point2d> corrected_center_mm;
+  std::optional<Cuboid> cuboid;
+  double cuboid_rms_px = 0;
+  bool reliable = true;
+  std::vector<std::string> warnings;
+};
+
+struct LocateTimings {
+  double find_ms = 0, segment_ms = 0, correct_ms = 0, cuboid_ms = 0, total_ms = 0;
+};
+
+struct LocateReport {
+  std::string reason;  // empty when the image could be processed
+  std::vector<LocatedObject> objects;
+  bool pose_known = false;
+  bool pose_from_given_intrinsics = false;
+  std::string object_finder = "board-difference";  // or "detector"
+  LocateTimings timings;
+  bool ok() const { return reason.empty(); }
+};
+
+// `detections` (optional): boxes from a detector; each object's mask is then found inside its box.
+LocateReport locate_objects(const PlaneCalibration& calibration, const cv::Mat& bgr,
+                            const LocateOptions& options,
+                            const std::vector<detect::Detection>* detections = nullptr);
+
+// Ray through `pixel` meets the plane raised by height_mm (towards the camera); needs the pose.
+std::optional<cv::Point2d> plane_point_at_height(const PlaneCalibration& calibration,
+                                                 const cv::Point2d& pixel, double height_mm);
+
+}  // namespace camruler::plane
