@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <fstream>
 #include <iterator>
 
@@ -32,6 +33,7 @@ struct YoloDetector::Impl {
   std::vector<float> class_thresholds;
   cv::dnn::Net net;
   std::vector<std::string> output_names;
+  YoloTimings timings;
 
   std::vector<std::vector<Detection>> run(const std::vector<cv::Mat>& images);
 };
@@ -188,14 +190,19 @@ const YoloOptions& YoloDetector::options() const {
 int YoloDetector::input_size() const {
   return impl_->input.width;
 }
+const YoloTimings& YoloDetector::last_timings() const {
+  return impl_->timings;
+}
 
 std::vector<Detection> YoloDetector::detect(const cv::Mat& bgr) {
+  impl_->timings = {};
   return impl_->run({bgr}).front();
 }
 
 std::vector<std::vector<Detection>> YoloDetector::detect_batch(const std::vector<cv::Mat>& images) {
   std::vector<std::vector<Detection>> out;
   out.reserve(images.size());
+  impl_->timings = {};
   const std::size_t step = std::size_t(impl_->options.max_batch);
   for (std::size_t i = 0; i < images.size(); i += step) {
     const std::size_t end = std::min(images.size(), i + step);
@@ -206,6 +213,11 @@ std::vector<std::vector<Detection>> YoloDetector::detect_batch(const std::vector
 }
 
 std::vector<std::vector<Detection>> YoloDetector::Impl::run(const std::vector<cv::Mat>& images) {
+  using Clock = std::chrono::steady_clock;
+  auto ms_since = [](Clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+  };
+  const auto t0 = Clock::now();
   std::vector<std::vector<Detection>> results(images.size());
   std::vector<Letterbox> boxes;
   std::vector<cv::Mat> inputs;
@@ -219,8 +231,12 @@ std::vector<std::vector<Detection>> YoloDetector::Impl::run(const std::vector<cv
   if (inputs.empty()) return results;
   // RGB, 1/255, NCHW float: Ultralytics' preprocess.
   net.setInput(cv::dnn::blobFromImages(inputs, 1.0 / 255, cv::Size(), cv::Scalar(), true, false));
+  timings.preprocess_ms += ms_since(t0);
+  const auto t1 = Clock::now();
   std::vector<cv::Mat> outs;
   net.forward(outs, output_names);
+  timings.forward_ms += ms_since(t1);
+  const auto t2 = Clock::now();
   if (info.route == YoloRoute::kHeadCut) {
     std::sort(outs.begin(), outs.end(),
               [](const cv::Mat& a, const cv::Mat& b) { return a.size[2] > b.size[2]; });
@@ -248,6 +264,8 @@ std::vector<std::vector<Detection>> YoloDetector::Impl::run(const std::vector<cv
                        info.names[std::size_t(c.class_id)], c.score});
     }
   }
+  timings.postprocess_ms += ms_since(t2);
+  timings.images += int(inputs.size());
   return results;
 }
 

@@ -76,6 +76,14 @@ struct YoloModelInfo {
 
 std::string to_string(YoloRoute route);
 
+// Wall time of the last detect / detect_batch call, by stage (for benchmarks and --timings).
+struct YoloTimings {
+  double preprocess_ms = 0;   // letterbox, RGB, 1/255, NCHW blob
+  double forward_ms = 0;      // OpenCV DNN forward pass(es)
+  double postprocess_ms = 0;  // decode, NMS, map back to image pixels
+  int images = 0;
+};
+
 class YoloDetector final : public Detector {
  public:
   // A ready detector, or nullptr with *error set to one sentence saying what is wrong (missing or
@@ -100,6 +108,7 @@ class YoloDetector final : public Detector {
   const YoloModelInfo& info() const;
   const YoloOptions& options() const;  // model_bytes is cleared after loading
   int input_size() const;              // network input side in px
+  const YoloTimings& last_timings() const;
 
  private:
   struct Impl;
