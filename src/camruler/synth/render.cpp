@@ -540,19 +540,38 @@ cv::Vec3f shade(const Ctx& ctx, const cv::Vec3d& d, double u, double v, double i
   return out;
 }
 
-// Ideal normalised coordinates of a distorted normalised point (fixed-point iteration, as in
-// cv::undistortPoints but run to convergence).
-cv::Point2d undistort_normalized(const cv::Vec<double, 5>& k, double xd, double yd) {
-  double x = xd, y = yd;
-  for (int it = 0; it < 30; ++it) {
+// Ideal normalised coordinates (x, y) of a distorted normalised point: Newton's method on
+// distort(x, y) = (xd, yd), started from `guess` (the neighbouring sub-pixel's answer, so two or
+// three steps suffice), converged to 1e-12 (about 1e-9 px). Falls back to the fixed-point
+// iteration of cv::undistortPoints, run to convergence, if Newton does not settle.
+cv::Point2d undistort_normalized(const cv::Vec<double, 5>& k, double xd, double yd,
+                                 cv::Point2d guess) {
+  const double k1 = k[0], k2 = k[1], p1 = k[2], p2 = k[3], k3 = k[4];
+  double x = guess.x, y = guess.y;
+  for (int it = 0; it < 12; ++it) {
     const double r2 = x * x + y * y;
-    const double radial = 1 + r2 * (k[0] + r2 * (k[1] + r2 * k[4]));
-    const double dx = 2 * k[2] * x * y + k[3] * (r2 + 2 * x * x);
-    const double dy = k[2] * (r2 + 2 * y * y) + 2 * k[3] * x * y;
-    const double nx = (xd - dx) / radial, ny = (yd - dy) / radial;
+    const double radial = 1 + r2 * (k1 + r2 * (k2 + r2 * k3));
+    const double g = k1 + r2 * (2 * k2 + 3 * r2 * k3);  // d radial / d r2
+    const double fx = x * radial + 2 * p1 * x * y + p2 * (r2 + 2 * x * x) - xd;
+    const double fy = y * radial + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y - yd;
+    const double jxx = radial + 2 * x * x * g + 2 * p1 * y + 6 * p2 * x;
+    const double jxy = 2 * x * y * g + 2 * p1 * x + 2 * p2 * y;
+    const double jyy = radial + 2 * y * y * g + 6 * p1 * y + 2 * p2 * x;
+    const double det = jxx * jyy - jxy * jxy;
+    if (std::abs(det) < 1e-12) break;
+    const double sx = (jyy * fx - jxy * fy) / det, sy = (jxx * fy - jxy * fx) / det;
+    x -= sx;
+    y -= sy;
+    if (std::abs(sx) + std::abs(sy) < 1e-12) return {x, y};
+  }
+  x = xd, y = yd;
+  for (int it = 0; it < 200; ++it) {
+    const double r2 = x * x + y * y;
+    const double radial = 1 + r2 * (k1 + r2 * (k2 + r2 * k3));
+    const double nx = (xd - 2 * p1 * x * y - p2 * (r2 + 2 * x * x)) / radial;
+    const double ny = (yd - p1 * (r2 + 2 * y * y) - 2 * p2 * x * y) / radial;
     const double change = std::abs(nx - x) + std::abs(ny - y);
-    x = nx;
-    y = ny;
+    x = nx, y = ny;
     if (change < 1e-12) break;
   }
   return {x, y};
@@ -595,6 +614,9 @@ RenderedScene render_scene(const SceneSpec& spec) {
       [&](const cv::Range& range) {
         for (int r = range.start; r < range.end; ++r) {
           cv::Vec3f* row = img.ptr<cv::Vec3f>(r);
+          // Warm start of the undistortion, per sub-pixel row; rows never share it, so the
+          // result does not depend on how rows are split between threads.
+          std::vector<cv::Point2d> last(ss, cv::Point2d(kInf, kInf));
           for (int col = 0; col < img.cols; ++col) {
             cv::Vec3f sum(0, 0, 0);
             for (int sy = 0; sy < ss; ++sy) {
@@ -603,9 +625,10 @@ RenderedScene render_scene(const SceneSpec& spec) {
                 const double u = col - 0.5 + (sx + 0.5) / ss;
                 double x = (u - cam.cx) / cam.fx, y = (v - cam.cy) / cam.fy;
                 if (distorted) {
-                  const cv::Point2d ideal = undistort_normalized(cam.distortion, x, y);
-                  x = ideal.x;
-                  y = ideal.y;
+                  const cv::Point2d guess = last[sy].x == kInf ? cv::Point2d(x, y) : last[sy];
+                  last[sy] = undistort_normalized(cam.distortion, x, y, guess);
+                  x = last[sy].x;
+                  y = last[sy].y;
                 }
                 const cv::Vec3d d = ctx.world_from_cam * cv::Vec3d(x, y, 1.0);
                 const int set = int(hash2(col * ss + sx, r * ss + sy, 99) & 3u);
