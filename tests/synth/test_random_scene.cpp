@@ -52,10 +52,12 @@ double area(const std::array<cv::Point2d, 4>& p) {
   return std::abs(a) / 2;
 }
 
-TEST(RandomScene, SheetInViewWithMarginAndObjectsApart) {
+class RandomSceneTilt : public ::testing::TestWithParam<std::pair<double, double>> {};
+
+TEST_P(RandomSceneTilt, SheetInViewWithMarginAndObjectsApart) {
   RandomSceneOptions o;
-  o.min_tilt_deg = 5;
-  o.max_tilt_deg = 25;
+  o.min_tilt_deg = GetParam().first;
+  o.max_tilt_deg = GetParam().second;
   o.max_boxes = 2;
   o.allow_distortion = true;
   for (uint64_t seed = 1; seed <= 30; ++seed) {
@@ -71,8 +73,8 @@ TEST(RandomScene, SheetInViewWithMarginAndObjectsApart) {
     const double coverage = area(t.sheet_corners_in_image[0]) / (o.width * o.height);
     EXPECT_GE(coverage, 0.2) << "seed " << seed;
     EXPECT_LE(coverage, 0.65) << "seed " << seed;
-    EXPECT_GE(t.tilt_deg, 5 - 1e-6);
-    EXPECT_LE(t.tilt_deg, 25 + 1e-6);
+    EXPECT_GE(t.tilt_deg, o.min_tilt_deg - 1e-6);
+    EXPECT_LE(t.tilt_deg, o.max_tilt_deg + 1e-6);
     EXPECT_GE(s.camera.fx, 0.8 * o.width);
     EXPECT_LE(s.camera.fx, 1.3 * o.width);
     EXPECT_GE(s.flat_objects.size(), 2u);
@@ -99,6 +101,10 @@ TEST(RandomScene, SheetInViewWithMarginAndObjectsApart) {
       }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Tilts, RandomSceneTilt,
+                         ::testing::Values(std::pair{0.0, 0.0}, std::pair{5.0, 25.0},
+                                           std::pair{40.0, 50.0}));
 
 TEST(RandomScene, OverhangMakesAboutOneObjectInThreeCrossTheEdge) {
   RandomSceneOptions o;

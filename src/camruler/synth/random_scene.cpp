@@ -376,7 +376,8 @@ SceneSpec random_scene(const RandomSceneOptions& options, uint64_t seed) {
   const double frame_size = std::sqrt(frame_area);
   const cv::Point2d frame_center = (frame_in_sheet[0] + frame_in_sheet[2]) * 0.5;
   PinholeCamera cam;
-  for (int attempt = 0; attempt < 400; ++attempt) {
+  bool framed = false;
+  for (int attempt = 0; attempt < 400 && !framed; ++attempt) {
     const double tilt =
         draw.uniform(options.min_tilt_deg, std::max(options.min_tilt_deg, options.max_tilt_deg)) *
         CV_PI / 180;
@@ -384,19 +385,36 @@ SceneSpec random_scene(const RandomSceneOptions& options, uint64_t seed) {
     const double roll = draw.uniform(0, 2 * CV_PI);
     const double f = draw.uniform(0.8, 1.3) * width;
     const double coverage = attempt < 200 ? draw.uniform(0.3, 0.55) : draw.uniform(0.2, 0.4);
-    const double dist = f * std::sqrt(frame_area / (coverage * width * height));
+    double dist = f * std::sqrt(frame_area / (coverage * width * height));
     const cv::Point2d tc = sheet.world_from_sheet(
         frame_center +
         cv::Point2d(draw.uniform(-0.08, 0.08), draw.uniform(-0.08, 0.08)) * frame_size);
     const cv::Point3d target(tc.x, tc.y, 0);
-    const cv::Point3d eye(tc.x + dist * std::sin(tilt) * std::cos(azimuth),
-                          tc.y + dist * std::sin(tilt) * std::sin(azimuth), dist * std::cos(tilt));
-    cam = look_at(eye, target, roll, f, width, height);
-    cam.cx += draw.uniform(-0.015, 0.015) * width;
-    cam.cy += draw.uniform(-0.015, 0.015) * height;
-    if (options.allow_distortion) {
-      cam.distortion = {draw.uniform(-0.2, 0.1), draw.uniform(-0.04, 0.04),
-                        draw.uniform(-0.001, 0.001), draw.uniform(-0.001, 0.001), 0};
+    const double dx = draw.uniform(-0.015, 0.015) * width,
+                 dy = draw.uniform(-0.015, 0.015) * height;
+    cv::Vec<double, 5> distortion(0, 0, 0, 0, 0);
+    if (options.allow_distortion)
+      distortion = {draw.uniform(-0.2, 0.1), draw.uniform(-0.04, 0.04), draw.uniform(-0.001, 0.001),
+                    draw.uniform(-0.001, 0.001), 0};
+    // The distance above is right for a straight-down view; foreshortening and perspective
+    // change the covered area, so refine it (coverage goes as 1 / distance^2).
+    for (int refine = 0; refine < 4; ++refine) {
+      const cv::Point3d eye(tc.x + dist * std::sin(tilt) * std::cos(azimuth),
+                            tc.y + dist * std::sin(tilt) * std::sin(azimuth),
+                            dist * std::cos(tilt));
+      cam = look_at(eye, target, roll, f, width, height);
+      cam.cx += dx;
+      cam.cy += dy;
+      cam.distortion = distortion;
+      std::vector<cv::Point2d> img;
+      for (const auto& q : frame_in_sheet) {
+        const cv::Point2d w = sheet.world_from_sheet(q);
+        if (const auto p = cam.project({w.x, w.y, 0})) img.push_back(*p);
+      }
+      if (img.size() < 4) break;
+      const double cov = polygon_area_px(img) / (double(width) * height);
+      if (std::abs(cov / coverage - 1) < 0.02) break;
+      dist *= std::sqrt(cov / coverage);
     }
     const double mx = 0.03 * width, my = 0.03 * height;
     std::vector<cv::Point2d> img;
@@ -412,8 +430,22 @@ SceneSpec random_scene(const RandomSceneOptions& options, uint64_t seed) {
     }
     if (!inside) continue;
     const double cov = polygon_area_px(img) / (double(width) * height);
-    if (cov < 0.2 || cov > 0.65) continue;
-    break;
+    framed = cov >= 0.2 && cov <= 0.65;
+  }
+  if (!framed) {
+    // Never seen with the documented options; a straight-down view backing off until it fits.
+    const cv::Point2d tc = sheet.world_from_sheet(frame_center);
+    for (double dist = 1.2 * width * std::sqrt(frame_area / (0.3 * width * height));; dist *= 1.1) {
+      cam = look_at({tc.x, tc.y, dist}, {tc.x, tc.y, 0}, 0, 1.2 * width, width, height);
+      bool inside = true;
+      for (const auto& q : frame_in_sheet) {
+        const cv::Point2d w = sheet.world_from_sheet(q);
+        const auto p = cam.project({w.x, w.y, 0});
+        inside = inside && p && p->x >= 0.03 * width && p->y >= 0.03 * height &&
+                 p->x <= 0.97 * width && p->y <= 0.97 * height;
+      }
+      if (inside) break;
+    }
   }
   scene.camera = cam;
   scene.sheets.push_back(sheet);
