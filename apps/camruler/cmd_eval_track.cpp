@@ -10,6 +10,8 @@
 #include "camruler/track/mot_metrics.h"
 #include "camruler/track/sequence_evaluation.h"
 
+#include <opencv2/videoio.hpp>
+
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -26,6 +28,7 @@ struct EvalTrackArgs {
   int frames = 300;
   uint64_t seed = 1;
   std::string write_dir;
+  bool write_video = false;
 };
 
 std::vector<track::MotBox> to_boxes(const std::vector<io::MotRecord>& records, bool drop_ignored) {
@@ -162,6 +165,17 @@ int run_synthetic(const EvalTrackArgs& a) {
         return kExitOutput;
       }
     }
+    if (!a.write_dir.empty() && a.write_video) {
+      // MJPG at high quality: lossy, but close enough for camera-motion compensation.
+      cv::VideoWriter writer(prefix + "video.avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 30,
+                             cv::Size(options.width, options.height));
+      if (!writer.isOpened()) {
+        std::cerr << "camruler: cannot write " << prefix << "video.avi.\n";
+        return kExitOutput;
+      }
+      writer.set(cv::VIDEOWRITER_PROP_QUALITY, 95);
+      for (int f = 0; f < seq.frame_count(); ++f) writer.write(synth::render_track_frame(seq, f));
+    }
     for (int n = 0; n < 2; ++n) {
       const auto dets = synth::sequence_detections(seq, noises[n], seed + 77);
       if (!a.write_dir.empty()) {
@@ -234,6 +248,8 @@ RunFn setup_eval_track(CLI::App& sub) {
   sub.add_option("--seed", a->seed, "Seed of the generated sequences (--synthetic)");
   sub.add_option("--write", a->write_dir,
                  "Also write each sequence's gt.txt, det_exact.txt, det_noisy.txt here");
+  sub.add_flag("--write-video", a->write_video,
+               "With --write: also write each sequence's frames as seqN_video.avi (MJPG)");
   return [a] {
     if (a->synthetic) {
       if (!a->gt.empty() || !a->pred.empty()) {

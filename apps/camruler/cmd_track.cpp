@@ -1,0 +1,252 @@
+// `camruler track`: multi-object tracking (ByteTrack / BoT-SORT, docs/TRACKING.md) of a video with
+// a YOLO model, or of detections from any detector given as a MOT-challenge text file; writes
+// MOT text (frame,id,x,y,w,h,score,-1,-1,-1) and optionally an annotated video.
+#include "command.h"
+#include "exit_codes.h"
+
+#include "camruler/detect/yolo_detector.h"
+#include "camruler/io/mot_io.h"
+#include "camruler/track/tracker.h"
+
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+namespace camruler::app {
+namespace {
+
+struct TrackArgs {
+  std::string video_positional, video;
+  std::string model;
+  std::string detections;
+  std::string tracker = "botsort";
+  std::string output = "-";
+  std::string annotated;
+  double fps = 0;
+  float conf = 0.1f;  // detector threshold: low enough to feed ByteTrack's second association
+  int imgsz = 0;
+};
+
+// Tracker parameters from a built-in name or an Ultralytics-style YAML file.
+std::optional<track::TrackerConfig> load_tracker(const std::string& spec, int* exit_code) {
+  if (auto builtin = track::builtin_tracker_config(spec)) return builtin;
+  std::ifstream file(spec, std::ios::binary);
+  if (!file) {
+    std::cerr << "camruler: --tracker must be bytetrack, botsort or a tracker YAML file; '" << spec
+              << "' is neither.\n";
+    *exit_code = std::filesystem::exists(spec) ? kExitInput : kExitUsage;
+    return std::nullopt;
+  }
+  std::ostringstream text;
+  text << file.rdbuf();
+  const track::TrackerConfigParse parse = track::parse_tracker_config(text.str());
+  for (const std::string& w : parse.warnings)
+    std::cerr << "camruler: " << spec << ": " << w << "\n";
+  if (!parse.config) {
+    std::cerr << "camruler: " << spec << ": " << parse.error << "\n";
+    *exit_code = kExitInput;
+    return std::nullopt;
+  }
+  return parse.config;
+}
+
+cv::Scalar id_color(int id) {
+  return cv::Scalar((id * 67 + 40) % 256, (id * 151 + 80) % 256, (id * 37 + 160) % 256);
+}
+
+void draw_tracks(cv::Mat& frame, const std::vector<track::TrackedObject>& objects) {
+  for (const track::TrackedObject& o : objects) {
+    const cv::Scalar color = id_color(o.track_id);
+    cv::rectangle(frame, cv::Rect(o.box_in_image), color, 2);
+    const std::string label =
+        "#" + std::to_string(o.track_id) + (o.class_name.empty() ? "" : " " + o.class_name);
+    cv::putText(frame, label,
+                cv::Point(int(o.box_in_image.x), std::max(12, int(o.box_in_image.y) - 4)),
+                cv::FONT_HERSHEY_SIMPLEX, 0.5, color, 1, cv::LINE_AA);
+  }
+}
+
+int run_track(const TrackArgs& a) {
+  std::string video = a.video.empty() ? a.video_positional : a.video;
+  if (!a.video.empty() && !a.video_positional.empty() && a.video != a.video_positional) {
+    std::cerr << "camruler: give the video once (as VIDEO or --video).\n";
+    return kExitUsage;
+  }
+  if (a.model.empty() == a.detections.empty()) {
+    std::cerr << "camruler: track needs exactly one of --model (run YOLO on the video) or "
+                 "--detections (a MOT text file).\n";
+    return kExitUsage;
+  }
+  if (!a.model.empty() && video.empty()) {
+    std::cerr << "camruler: --model needs a VIDEO to run on.\n";
+    return kExitUsage;
+  }
+  if (!a.annotated.empty() && video.empty()) {
+    std::cerr << "camruler: --annotated needs the video (VIDEO or --video).\n";
+    return kExitUsage;
+  }
+  int code = kExitOk;
+  std::optional<track::TrackerConfig> config = load_tracker(a.tracker, &code);
+  if (!config) return code;
+
+  // Inputs.
+  std::map<int, std::vector<detect::Detection>> supplied;
+  int last_supplied_frame = 0;
+  if (!a.detections.empty()) {
+    auto read = io::read_mot_file(a.detections);
+    if (auto* e = std::get_if<io::MotReadError>(&read)) {
+      std::cerr << "camruler: " << e->message << "\n";
+      return kExitInput;
+    }
+    for (const io::MotRecord& r : std::get<0>(read)) {
+      detect::Detection d;
+      d.box_in_image = r.box_in_image;
+      d.score = float(r.score);
+      d.class_name = "object";
+      supplied[r.frame].push_back(d);
+      last_supplied_frame = std::max(last_supplied_frame, r.frame);
+    }
+  }
+  cv::VideoCapture capture;
+  if (!video.empty()) {
+    if (!std::filesystem::exists(video)) {
+      std::cerr << "camruler: video " << video << " does not exist.\n";
+      return kExitInput;
+    }
+    if (!capture.open(video) || !capture.isOpened()) {
+      std::cerr << "camruler: cannot open video " << video
+                << " (not a video, or a codec OpenCV's FFmpeg backend lacks).\n";
+      return kExitInput;
+    }
+  }
+  double fps = a.fps;
+  if (fps <= 0 && capture.isOpened()) fps = capture.get(cv::CAP_PROP_FPS);
+  if (!(fps > 0 && fps < 1000)) fps = 30;
+  config->frame_rate = fps;
+  if (config->tracker_type == track::TrackerType::kBotSort &&
+      config->gmc_method != track::GmcMethod::kNone && !capture.isOpened()) {
+    std::cerr << "camruler: note: no --video, so BoT-SORT runs without camera-motion "
+                 "compensation.\n";
+  }
+  std::unique_ptr<detect::YoloDetector> detector;
+  if (!a.model.empty()) {
+    detect::YoloOptions options;
+    options.model_path = a.model;
+    options.conf_threshold = a.conf;
+    options.input_size = a.imgsz;
+    std::string error;
+    detector = detect::YoloDetector::create(options, &error);
+    if (!detector) {
+      std::cerr << "camruler: " << error << "\n";
+      return kExitModel;
+    }
+  }
+  // Outputs.
+  std::ofstream out_file;
+  if (a.output != "-") {
+    out_file.open(a.output, std::ios::binary | std::ios::trunc);
+    if (!out_file) {
+      std::cerr << "camruler: cannot write " << a.output << ".\n";
+      return kExitOutput;
+    }
+  }
+  std::ostream& out = a.output == "-" ? std::cout : out_file;
+  cv::VideoWriter writer;
+
+  std::unique_ptr<track::MultiObjectTracker> tracker = track::make_tracker(*config);
+  double update_s = 0;
+  int frames = 0, max_id = 0;
+  for (int frame_no = 1;; ++frame_no) {
+    cv::Mat frame;
+    if (capture.isOpened()) {
+      if (!capture.read(frame) || frame.empty()) break;
+    } else if (frame_no > last_supplied_frame) {
+      break;
+    }
+    std::vector<detect::Detection> dets;
+    if (detector) {
+      dets = detector->detect(frame);
+    } else if (auto it = supplied.find(frame_no); it != supplied.end()) {
+      dets = it->second;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::vector<track::TrackedObject> objects = tracker->update(dets, frame);
+    update_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ++frames;
+    std::vector<io::MotRecord> records;
+    for (const track::TrackedObject& o : objects) {
+      io::MotRecord r;
+      r.frame = frame_no;
+      r.id = o.track_id;
+      r.box_in_image = o.box_in_image;
+      r.score = o.score;
+      records.push_back(r);
+      max_id = std::max(max_id, o.track_id);
+    }
+    out << io::format_mot(records);
+    if (!a.annotated.empty()) {
+      if (!writer.isOpened()) {
+        const std::string ext = std::filesystem::path(a.annotated).extension().string();
+        const int fourcc = ext == ".mp4" ? cv::VideoWriter::fourcc('m', 'p', '4', 'v')
+                                         : cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
+        if (!writer.open(a.annotated, fourcc, fps, frame.size())) {
+          std::cerr << "camruler: cannot write the annotated video " << a.annotated
+                    << " (use .avi or .mp4).\n";
+          return kExitOutput;
+        }
+      }
+      cv::Mat drawn = frame.clone();
+      draw_tracks(drawn, objects);
+      writer.write(drawn);
+    }
+  }
+  if (capture.isOpened() && last_supplied_frame > frames) {
+    std::cerr << "camruler: warning: " << a.detections << " has detections up to frame "
+              << last_supplied_frame << " but the video has " << frames << " frames.\n";
+  }
+  out.flush();
+  if (!out) {
+    std::cerr << "camruler: writing " << a.output << " failed.\n";
+    return kExitOutput;
+  }
+  std::cerr << "camruler: " << track::tracker_type_name(config->tracker_type) << ": " << frames
+            << " frames, highest track ID " << max_id << ", "
+            << (frames > 0 ? 1000 * update_s / frames : 0.0) << " ms/frame tracker update\n";
+  return kExitOk;
+}
+
+RunFn setup_track(CLI::App& sub) {
+  auto a = std::make_shared<TrackArgs>();
+  sub.add_option("VIDEO", a->video_positional,
+                 "Video file (frames for --model, for BoT-SORT's "
+                 "camera-motion compensation, for --annotated)");
+  sub.add_option("--video", a->video, "Same as VIDEO");
+  sub.add_option("--model", a->model, "YOLOv8/YOLO11 ONNX detect model to run on every frame");
+  sub.add_option("--detections", a->detections,
+                 "Detections as MOT text (frame,id,x,y,w,h,score,...), instead of --model");
+  sub.add_option("--tracker", a->tracker,
+                 "bytetrack, botsort (default) or an Ultralytics tracker YAML file");
+  sub.add_option("--output,-o", a->output, "MOT text output file ('-': standard output)");
+  sub.add_option("--annotated", a->annotated, "Write the video with the tracks drawn (.avi/.mp4)");
+  sub.add_option("--fps", a->fps,
+                 "Frame rate (default: the video's, else 30); scales "
+                 "track_buffer")
+      ->check(CLI::Range(0.1, 1000.0));
+  sub.add_option("--conf", a->conf, "Detector confidence threshold (--model)")
+      ->check(CLI::Range(0.0, 1.0));
+  sub.add_option("--imgsz", a->imgsz, "Detector input size, multiple of 32 (--model)");
+  return [a] { return run_track(*a); };
+}
+
+const bool registered = register_command(
+    {"track", "Track objects across video frames (ByteTrack / BoT-SORT), MOT text output",
+     &setup_track});
+
+}  // namespace
+}  // namespace camruler::app
