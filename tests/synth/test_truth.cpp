@@ -175,6 +175,8 @@ TEST(SceneTruthJson, RejectsOtherDocumentsWithASentence) {
 }
 
 TEST(SynthCommand, WritesImagesAndTruth) {
+  if (!std::filesystem::exists(CAMRULER_BINARY))
+    GTEST_SKIP() << "the camruler program is not built (" << CAMRULER_BINARY << ")";
   const std::filesystem::path dir = std::filesystem::temp_directory_path() /
                                     ("camruler_synth_test_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
