@@ -1,1 +1,599 @@
+// camruler web app. Plain JavaScript, no build step, no dependencies.
+//
+// The server measures (POST /api/measure, docs/WEB_API.md) and returns the JSON of
+// `camruler measure --json` (schema camruler.measure/1). Everything drawn here comes from that
+// JSON: the sheet's corners, each object's contour in image pixels, the homography
+// sheet_from_image (image px -> sheet mm) for the ruler, the outlines in sheet units for the SVG.
+// Text from the server is only ever set with textContent, never parsed as HTML.
+'use strict';
 
+(() => {
+  const SVG_NS = 'http://www.w3.org/2000/svg';
+  const MM_PER_UNIT = { mm: 1, cm: 10, in: 25.4 };
+  const DECIMALS = { mm: 1, cm: 2, in: 2 };
+
+  const $ = (id) => document.getElementById(id);
+  const ui = {
+    dropZone: $('drop-zone'), fileInput: $('file-input'), cameraInput: $('camera-input'),
+    fileName: $('file-name'), reference: $('reference'), customSize: $('custom-size'),
+    customW: $('custom-w'), customH: $('custom-h'), units: $('units'), method: $('method'),
+    objectHeight: $('object-height'), detectorRow: $('detector-row'), detector: $('detector'),
+    measureButton: $('measure-button'), message: $('message'), messageText: $('message-text'),
+    messageHint: $('message-hint'), status: $('status'), serverInfo: $('server-info'),
+    viewer: $('viewer'), stage: $('stage'), photo: $('photo'), overlay: $('overlay'),
+    placeholder: $('viewer-placeholder'), tooltip: $('tooltip'), details: $('details'),
+    table: $('objects-table'), notes: $('notes'), rulerButton: $('ruler-button'),
+    rulerResult: $('ruler-result'), restoreButton: $('restore-button'),
+    downloadCsv: $('download-csv'), downloadJson: $('download-json'),
+    downloadImage: $('download-image'), downloadSvg: $('download-svg'),
+  };
+
+  const state = {
+    health: null,
+    file: null,
+    photoUrl: null,
+    report: null,        // last JSON from the server (also on a no-sheet failure)
+    removed: new Set(),  // object ids the user removed from the results
+    selected: null,      // selected object id
+    ruler: { active: false, points: [] },  // points in image px
+    requestSerial: 0,
+  };
+
+  // ---------- small helpers ----------
+  function el(tag, attrs = {}, text) {
+    const node = document.createElement(tag);
+    for (const [k, v] of Object.entries(attrs)) node.setAttribute(k, v);
+    if (text !== undefined) node.textContent = text;
+    return node;
+  }
+  function svgEl(tag, attrs = {}, text) {
+    const node = document.createElementNS(SVG_NS, tag);
+    for (const [k, v] of Object.entries(attrs)) node.setAttribute(k, String(v));
+    if (text !== undefined) node.textContent = text;
+    return node;
+  }
+  function units() { return (state.report && state.report.units) || ui.units.value; }
+  function fmt(value, u = units()) {
+    return Number.isFinite(value) ? value.toFixed(DECIMALS[u] ?? 2) : '–';
+  }
+  function fmtLen(value, u = units()) { return `${fmt(value, u)} ${u}`; }
+  function fmtArea(value, u = units()) { return `${fmt(value, u)} ${u}²`; }
+  function pointsAttr(points) { return points.map((p) => `${p[0]},${p[1]}`).join(' '); }
+  function keptObjects() {
+    return state.report ? state.report.objects.filter((o) => !state.removed.has(o.id)) : [];
+  }
+  function hasSheet() {
+    return !!(state.report && state.report.reference && state.report.reference.sheet_from_image);
+  }
+  function applyHomography(h, p) {
+    const w = h[2][0] * p[0] + h[2][1] * p[1] + h[2][2];
+    return [(h[0][0] * p[0] + h[0][1] * p[1] + h[0][2]) / w,
+            (h[1][0] * p[0] + h[1][1] * p[1] + h[1][2]) / w];
+  }
+  function baseName() {
+    const name = (state.report && state.report.image && state.report.image.name) || 'photo';
+    return name.replace(/\.[^.]*$/, '').replace(/[^A-Za-z0-9._-]+/g, '_') || 'photo';
+  }
+  function setStatus(stateName, text) {
+    ui.status.dataset.state = stateName;
+    ui.status.textContent = text;
+    document.body.dataset.state = stateName;
+  }
+  function showMessage(text, hint = '') {
+    ui.messageText.textContent = text;
+    ui.messageHint.textContent = hint;
+    ui.message.hidden = false;
+  }
+  function clearMessage() { ui.message.hidden = true; ui.messageText.textContent = ''; ui.messageHint.textContent = ''; }
+  function objectFlags(o) {
+    const flags = [];
+    if (o.has_height) flags.push(o.height_corrected ? 'height-corrected' : 'has height: footprint too large');
+    if (o.overhangs_sheet) flags.push('overhangs the sheet');
+    if (o.touches_image_border) flags.push('cut off by the photo edge');
+    return flags;
+  }
+
+  // ---------- server info ----------
+  async function loadHealth() {
+    try {
+      const res = await fetch('/api/health', { cache: 'no-store' });
+      state.health = await res.json();
+      const h = state.health;
+      ui.serverInfo.textContent = `camruler ${h.version}` + (h.model ? ` · model ${h.model}` : '');
+      ui.detectorRow.hidden = !h.model;
+    } catch (e) {
+      ui.serverInfo.textContent = 'server not reachable';
+    }
+  }
+  function maxUploadBytes() {
+    return (state.health && state.health.limits && state.health.limits.max_upload_bytes) || 50 * 1024 * 1024;
+  }
+
+  // ---------- choosing a photo ----------
+  function chooseFile(file) {
+    if (!file) return;
+    clearMessage();
+    if (file.type && !file.type.startsWith('image/')) {
+      showMessage(`“${file.name}” is not an image.`, 'Choose a JPEG or PNG photo.');
+      return;
+    }
+    if (file.size > maxUploadBytes()) {
+      const mb = Math.round(maxUploadBytes() / (1024 * 1024));
+      showMessage(`The photo is ${(file.size / 1048576).toFixed(1)} MB, over the limit of ${mb} MB.`,
+                  'Send a smaller photo (most phones have a lower-resolution setting).');
+      return;
+    }
+    state.file = file;
+    state.report = null;
+    state.removed.clear();
+    state.selected = null;
+    state.ruler.points = [];
+    if (state.photoUrl) URL.revokeObjectURL(state.photoUrl);
+    state.photoUrl = URL.createObjectURL(file);
+    ui.photo.src = state.photoUrl;
+    ui.photo.hidden = false;
+    ui.placeholder.hidden = true;
+    ui.viewer.classList.remove('empty');
+    ui.fileName.textContent = file.name;
+    ui.measureButton.disabled = false;
+    render();
+    measure();
+  }
+
+  function referenceValue() {
+    if (ui.reference.value !== 'custom') return ui.reference.value;
+    const w = Number(ui.customW.value), h = Number(ui.customH.value);
+    if (!(w > 0 && h > 0)) return null;
+    return `${w}x${h}`;
+  }
+
+  // ---------- measuring ----------
+  async function measure() {
+    if (!state.file) return;
+    const reference = referenceValue();
+    if (!reference) {
+      showMessage('Enter the custom reference size in millimetres.', 'Width and height must be positive numbers.');
+      return;
+    }
+    clearMessage();
+    const serial = ++state.requestSerial;
+    const form = new FormData();
+    form.append('image', state.file, state.file.name || 'photo.jpg');
+    form.append('reference', reference);
+    form.append('units', ui.units.value);
+    form.append('method', ui.method.value);
+    if (ui.objectHeight.value) form.append('object_height_mm', ui.objectHeight.value);
+    if (state.health && state.health.model) form.append('detector', ui.detector.value);
+    setStatus('measuring', 'Measuring…');
+    ui.measureButton.disabled = true;
+    let res, body = null;
+    try {
+      res = await fetch('/api/measure', { method: 'POST', body: form });
+      try { body = await res.json(); } catch (e) { body = null; }
+    } catch (e) {
+      if (serial !== state.requestSerial) return;
+      ui.measureButton.disabled = false;
+      setStatus('error', 'Could not reach the server.');
+      showMessage('The camruler server did not answer.', 'Check that `camruler serve` is still running, then try again.');
+      return;
+    }
+    if (serial !== state.requestSerial) return;  // a newer request replaced this one
+    ui.measureButton.disabled = false;
+    const error = body && body.error;
+    if (res.ok && body && !error) {
+      state.report = body;
+      state.removed.clear();
+      state.selected = null;
+      state.ruler.points = [];
+      const n = body.objects.length;
+      setStatus('done', n === 0 ? 'Sheet found, but no objects on it.'
+                                : `${n} object${n === 1 ? '' : 's'} measured.`);
+      if (n === 0) showMessage('No objects were found on the sheet.', 'Put the objects on the sheet, with some contrast to the paper.');
+    } else {
+      // A failed measurement still carries the photo's size and, when there was one, the
+      // rejected sheet candidate: shown dashed so that the user sees what was found.
+      state.report = body && body.schema ? body : null;
+      setStatus('error', 'No measurement.');
+      showMessage((error && error.message) || `The server answered HTTP ${res.status}.`,
+                  (error && error.hint) || hintForStatus(res.status));
+    }
+    render();
+  }
+
+  function hintForStatus(status) {
+    switch (status) {
+      case 413: return 'The photo is too large: send a smaller one.';
+      case 415: return 'Only photos (JPEG, PNG, TIFF, BMP, WebP) can be measured.';
+      case 503: return 'The server is busy with other photos: try again in a few seconds.';
+      default: return '';
+    }
+  }
+
+  // ---------- drawing ----------
+  function imageSize() {
+    if (state.report && state.report.image && state.report.image.width) {
+      return [state.report.image.width, state.report.image.height];
+    }
+    return [ui.photo.naturalWidth || 1, ui.photo.naturalHeight || 1];
+  }
+  // Image px per screen px, so that labels keep a readable size on any screen.
+  function pxPerScreenPx() {
+    const shown = ui.photo.getBoundingClientRect().width;
+    return shown > 0 ? imageSize()[0] / shown : 1;
+  }
+
+  function render() {
+    renderOverlay();
+    renderTable();
+    renderDetails();
+    renderNotes();
+    renderRuler();
+    const measured = !!(state.report && state.report.objects && !state.report.error);
+    for (const b of [ui.downloadCsv, ui.downloadJson, ui.downloadImage, ui.downloadSvg]) b.disabled = !measured;
+    ui.rulerButton.disabled = !hasSheet();
+    if (!hasSheet() && state.ruler.active) setRuler(false);
+    ui.restoreButton.hidden = state.removed.size === 0;
+  }
+
+  function renderOverlay() {
+    const svg = ui.overlay;
+    svg.replaceChildren();
+    const [w, h] = imageSize();
+    svg.setAttribute('viewBox', `0 0 ${w} ${h}`);
+    svg.setAttribute('preserveAspectRatio', 'none');
+    if (!state.report) return;
+    const scale = pxPerScreenPx();
+    const ref = state.report.reference || {};
+    if (ref.corners_px) {
+      svg.appendChild(svgEl('polygon', {
+        id: 'sheet-outline',
+        class: 'sheet-outline' + (state.report.error ? ' rejected' : ''),
+        points: pointsAttr(ref.corners_px),
+      }));
+    }
+    const labels = svgEl('g', { class: 'labels' });
+    for (const o of keptObjects()) {
+      const poly = svgEl('polygon', {
+        class: 'object-outline' + (o.id === state.selected ? ' selected' : ''),
+        points: pointsAttr(o.contour_px),
+        'data-id': o.id,
+      });
+      poly.addEventListener('pointerenter', (e) => showTooltip(o, e));
+      poly.addEventListener('pointermove', (e) => moveTooltip(e));
+      poly.addEventListener('pointerleave', hideTooltip);
+      poly.addEventListener('click', (e) => {
+        if (state.ruler.active) return;  // the click is a ruler point
+        e.stopPropagation();
+        select(o.id === state.selected ? null : o.id);
+      });
+      svg.appendChild(poly);
+      const size = 13 * scale;
+      const text = svgEl('text', {
+        class: 'object-label', x: o.center_px[0], y: o.center_px[1], 'text-anchor': 'middle',
+        'dominant-baseline': 'middle', 'font-size': size, 'stroke-width': size * 0.25,
+      });
+      text.appendChild(svgEl('tspan', { x: o.center_px[0], dy: -0.6 * size }, `#${o.id}`));
+      text.appendChild(svgEl('tspan', { x: o.center_px[0], dy: 1.2 * size },
+                             `${fmt(o.length)} × ${fmt(o.width)} ${units()}`));
+      labels.appendChild(text);
+    }
+    svg.appendChild(labels);
+    svg.appendChild(svgEl('g', { id: 'ruler-layer' }));
+  }
+
+  function figureList(o) {
+    const u = units();
+    const rows = [
+      ['Length', fmtLen(o.length, u)], ['Width', fmtLen(o.width, u)],
+      ['Extent X', fmtLen(o.extent_x, u)], ['Extent Y', fmtLen(o.extent_y, u)],
+      ['Diagonal', fmtLen(o.diagonal, u)], ['Area', fmtArea(o.area, u)],
+      ['Max Feret', fmtLen(o.max_feret, u)], ['Uncertainty', `± ${fmtLen(o.uncertainty, u)}`],
+      ['On sheet at', `(${fmt(o.center_sheet[0], u)}, ${fmt(o.center_sheet[1], u)}) ${u}`],
+      ['Label', `${o.label} (score ${Number(o.score).toFixed(2)})`],
+    ];
+    const flags = objectFlags(o);
+    if (flags.length) rows.push(['Notes', flags.join('; ')]);
+    const dl = el('dl');
+    for (const [k, v] of rows) { dl.appendChild(el('dt', {}, k)); dl.appendChild(el('dd', {}, v)); }
+    return dl;
+  }
+
+  function showTooltip(o, e) {
+    if (state.ruler.active) return;
+    ui.tooltip.replaceChildren(el('strong', {}, `Object #${o.id}`), figureList(o));
+    ui.tooltip.hidden = false;
+    moveTooltip(e);
+  }
+  function moveTooltip(e) {
+    if (ui.tooltip.hidden) return;
+    const pad = 14, box = ui.tooltip.getBoundingClientRect();
+    let x = e.clientX + pad, y = e.clientY + pad;
+    if (x + box.width > window.innerWidth) x = e.clientX - box.width - pad;
+    if (y + box.height > window.innerHeight) y = e.clientY - box.height - pad;
+    ui.tooltip.style.left = `${Math.max(0, x)}px`;
+    ui.tooltip.style.top = `${Math.max(0, y)}px`;
+  }
+  function hideTooltip() { ui.tooltip.hidden = true; }
+
+  function renderTable() {
+    const tbody = ui.table.tBodies[0];
+    tbody.replaceChildren();
+    const objects = keptObjects();
+    ui.table.hidden = !(state.report && !state.report.error && state.report.objects.length);
+    const u = units();
+    for (const o of objects) {
+      const tr = el('tr', { 'data-id': o.id, 'data-center-px': `${o.center_px[0]},${o.center_px[1]}` });
+      if (o.id === state.selected) tr.classList.add('selected');
+      const cells = [
+        ['id', String(o.id)], ['label', o.label], ['length', fmt(o.length, u)],
+        ['width', fmt(o.width, u)], ['diagonal', fmt(o.diagonal, u)], ['area', fmt(o.area, u)],
+        ['uncertainty', `± ${fmt(o.uncertainty, u)}`], ['notes', objectFlags(o).join('; ')],
+      ];
+      for (const [field, text] of cells) {
+        const td = el('td', { 'data-field': field }, text);
+        if (['length', 'width', 'diagonal', 'uncertainty'].includes(field)) td.title = u;
+        if (field === 'area') td.title = `${u}²`;
+        if (['length', 'width', 'diagonal', 'area', 'uncertainty'].includes(field)) {
+          td.dataset.value = String(field === 'uncertainty' ? o.uncertainty : o[field]);
+        }
+        tr.appendChild(td);
+      }
+      const removeCell = el('td');
+      const remove = el('button', { class: 'remove', type: 'button', 'aria-label': `Remove object ${o.id}`,
+                                    title: 'Remove from the results' }, '×');
+      remove.addEventListener('click', (e) => { e.stopPropagation(); removeObject(o.id); });
+      removeCell.appendChild(remove);
+      tr.appendChild(removeCell);
+      tr.addEventListener('click', () => select(o.id === state.selected ? null : o.id));
+      tbody.appendChild(tr);
+    }
+    // Units in the header.
+    const heads = ui.table.tHead.rows[0].cells;
+    heads[2].textContent = `Length (${u})`;
+    heads[3].textContent = `Width (${u})`;
+    heads[4].textContent = `Diagonal (${u})`;
+    heads[5].textContent = `Area (${u}²)`;
+    heads[6].textContent = `± (${u})`;
+  }
+
+  function renderDetails() {
+    const o = keptObjects().find((x) => x.id === state.selected);
+    if (!o) { ui.details.hidden = true; ui.details.replaceChildren(); return; }
+    ui.details.replaceChildren(el('h3', {}, `Object #${o.id}`), figureList(o));
+    ui.details.hidden = false;
+  }
+
+  function renderNotes() {
+    ui.notes.replaceChildren();
+    if (!state.report || !Array.isArray(state.report.notes)) return;
+    for (const n of state.report.notes) ui.notes.appendChild(el('li', {}, n));
+    const ref = state.report.reference;
+    if (ref && ref.confidence !== undefined && !state.report.error) {
+      ui.notes.appendChild(el('li', {}, `Reference ${ref.type} found with confidence ${Number(ref.confidence).toFixed(2)}` +
+        (ref.perspective_corrected ? ', perspective corrected.' : '.')));
+    }
+  }
+
+  function select(id) {
+    state.selected = id;
+    render();
+  }
+
+  function removeObject(id) {
+    state.removed.add(id);
+    if (state.selected === id) state.selected = null;
+    hideTooltip();
+    render();
+    setStatus('done', `${keptObjects().length} object(s) kept, ${state.removed.size} removed.`);
+  }
+
+  // ---------- ruler ----------
+  function setRuler(active) {
+    state.ruler.active = active;
+    state.ruler.points = [];
+    ui.rulerButton.setAttribute('aria-pressed', String(active));
+    ui.overlay.classList.toggle('ruler-mode', active);
+    hideTooltip();
+    renderRuler();
+  }
+
+  function imagePointFromEvent(e) {
+    const ctm = ui.overlay.getScreenCTM();
+    if (!ctm) return null;
+    const p = new DOMPoint(e.clientX, e.clientY).matrixTransform(ctm.inverse());
+    return [p.x, p.y];
+  }
+
+  function rulerDistanceMm() {
+    const pts = state.ruler.points;
+    if (pts.length !== 2 || !hasSheet()) return null;
+    const h = state.report.reference.sheet_from_image;
+    const a = applyHomography(h, pts[0]), b = applyHomography(h, pts[1]);
+    return Math.hypot(a[0] - b[0], a[1] - b[1]);
+  }
+
+  function renderRuler() {
+    const layer = ui.overlay.querySelector('#ruler-layer');
+    if (layer) layer.replaceChildren();
+    const pts = state.ruler.points;
+    const mm = rulerDistanceMm();
+    if (!state.ruler.active) {
+      ui.rulerResult.textContent = '';
+      delete ui.rulerResult.dataset.mm;
+    } else if (mm === null) {
+      ui.rulerResult.textContent = pts.length === 0 ? 'Click the first point on the photo.' : 'Click the second point.';
+      delete ui.rulerResult.dataset.mm;
+    } else {
+      const u = units();
+      ui.rulerResult.textContent = `Distance on the sheet plane: ${fmtLen(mm / MM_PER_UNIT[u], u)}`;
+      ui.rulerResult.dataset.mm = mm.toFixed(3);
+    }
+    if (!layer || !state.ruler.active) return;
+    const scale = pxPerScreenPx();
+    if (pts.length === 2) {
+      layer.appendChild(svgEl('line', { class: 'ruler-line', x1: pts[0][0], y1: pts[0][1], x2: pts[1][0], y2: pts[1][1] }));
+    }
+    for (const p of pts) layer.appendChild(svgEl('circle', { class: 'ruler-point', cx: p[0], cy: p[1], r: 5 * scale }));
+    if (mm !== null) {
+      const u = units(), size = 14 * scale;
+      layer.appendChild(svgEl('text', {
+        class: 'ruler-label', x: (pts[0][0] + pts[1][0]) / 2, y: (pts[0][1] + pts[1][1]) / 2 - size,
+        'text-anchor': 'middle', 'font-size': size, 'stroke-width': size * 0.3,
+      }, fmtLen(mm / MM_PER_UNIT[u], u)));
+    }
+  }
+
+  ui.overlay.addEventListener('click', (e) => {
+    if (!state.ruler.active) { if (state.selected !== null) select(null); return; }
+    const p = imagePointFromEvent(e);
+    if (!p) return;
+    if (state.ruler.points.length >= 2) state.ruler.points = [];
+    state.ruler.points.push(p);
+    renderRuler();
+  });
+  ui.rulerButton.addEventListener('click', () => setRuler(!state.ruler.active));
+
+  // ---------- downloads (all made here, from the JSON and the photo) ----------
+  function download(blob, name) {
+    const url = URL.createObjectURL(blob);
+    const a = el('a', { href: url, download: name });
+    document.body.appendChild(a);
+    a.click();
+    a.remove();
+    setTimeout(() => URL.revokeObjectURL(url), 10000);
+  }
+
+  function csvCell(v) {
+    const s = String(v);
+    return /[",\n\r]/.test(s) ? `"${s.replace(/"/g, '""')}"` : s;
+  }
+
+  function makeCsv() {
+    const u = units();
+    const header = ['image', 'id', 'label', `length_${u}`, `width_${u}`, `extent_x_${u}`, `extent_y_${u}`,
+                    `diagonal_${u}`, `area_${u}2`, `max_feret_${u}`, `uncertainty_${u}`,
+                    `center_x_${u}`, `center_y_${u}`, 'has_height', 'height_corrected',
+                    'overhangs_sheet', 'touches_image_border', 'score'];
+    const lines = [header.join(',')];
+    for (const o of keptObjects()) {
+      lines.push([state.report.image.name, o.id, o.label, o.length, o.width, o.extent_x, o.extent_y,
+                  o.diagonal, o.area, o.max_feret, o.uncertainty, o.center_sheet[0], o.center_sheet[1],
+                  o.has_height, o.height_corrected, o.overhangs_sheet, o.touches_image_border, o.score]
+        .map(csvCell).join(','));
+    }
+    return lines.join('\n') + '\n';
+  }
+
+  function makeJson() {
+    const report = { ...state.report, objects: keptObjects() };
+    if (state.removed.size) report.removed_object_ids = [...state.removed].sort((a, b) => a - b);
+    return JSON.stringify(report, null, 2) + '\n';
+  }
+
+  // Outlines at true scale: 1 user unit = 1 mm, the sheet as a rectangle from (0,0).
+  function makeSvg() {
+    const r = state.report, ref = r.reference, k = MM_PER_UNIT[r.units];
+    const w = ref.short_mm, h = ref.long_mm, u = r.units;
+    const doc = document.implementation.createDocument(SVG_NS, 'svg', null);
+    const root = doc.documentElement;
+    const margin = 10;
+    let minX = -margin, minY = -margin, maxX = w + margin, maxY = h + margin;
+    for (const o of keptObjects()) for (const p of o.outline_sheet) {
+      minX = Math.min(minX, p[0] * k - margin); minY = Math.min(minY, p[1] * k - margin);
+      maxX = Math.max(maxX, p[0] * k + margin); maxY = Math.max(maxY, p[1] * k + margin);
+    }
+    const attrs = { width: `${(maxX - minX).toFixed(2)}mm`, height: `${(maxY - minY).toFixed(2)}mm`,
+                    viewBox: `${minX.toFixed(2)} ${minY.toFixed(2)} ${(maxX - minX).toFixed(2)} ${(maxY - minY).toFixed(2)}` };
+    for (const [a, v] of Object.entries(attrs)) root.setAttribute(a, v);
+    const add = (parent, tag, at, text) => {
+      const n = doc.createElementNS(SVG_NS, tag);
+      for (const [a, v] of Object.entries(at)) n.setAttribute(a, String(v));
+      if (text !== undefined) n.textContent = text;
+      parent.appendChild(n);
+      return n;
+    };
+    add(root, 'title', {}, `camruler outlines of ${r.image.name} (1 unit = 1 mm, sheet ${ref.type})`);
+    add(root, 'rect', { x: 0, y: 0, width: w, height: h, fill: 'none', stroke: '#12b886', 'stroke-width': 0.5, id: 'sheet' });
+    for (const o of keptObjects()) {
+      const g = add(root, 'g', { id: `object-${o.id}` });
+      add(g, 'polygon', { points: o.outline_sheet.map((p) => `${(p[0] * k).toFixed(3)},${(p[1] * k).toFixed(3)}`).join(' '),
+                          fill: 'none', stroke: '#f76707', 'stroke-width': 0.4 });
+      add(g, 'text', { x: (o.center_sheet[0] * k).toFixed(2), y: (o.center_sheet[1] * k).toFixed(2), 'font-size': 4,
+                       'text-anchor': 'middle', 'font-family': 'sans-serif' },
+          `#${o.id} ${fmt(o.length, u)} × ${fmt(o.width, u)} ${u}`);
+    }
+    return '<?xml version="1.0" encoding="UTF-8"?>\n' + new XMLSerializer().serializeToString(root) + '\n';
+  }
+
+  function makeAnnotatedImage() {
+    return new Promise((resolve, reject) => {
+      const [w, h] = imageSize();
+      const canvas = el('canvas');
+      canvas.width = w;
+      canvas.height = h;
+      const ctx = canvas.getContext('2d');
+      ctx.drawImage(ui.photo, 0, 0, w, h);
+      const line = Math.max(2, Math.round(Math.max(w, h) / 600));
+      const font = Math.max(12, Math.round(Math.max(w, h) / 70));
+      const ref = state.report.reference;
+      const path = (pts) => { ctx.beginPath(); pts.forEach((p, i) => (i ? ctx.lineTo(p[0], p[1]) : ctx.moveTo(p[0], p[1]))); ctx.closePath(); };
+      if (ref.corners_px) { ctx.strokeStyle = '#12b886'; ctx.lineWidth = line * 1.5; path(ref.corners_px); ctx.stroke(); }
+      ctx.font = `bold ${font}px sans-serif`;
+      ctx.textAlign = 'center';
+      ctx.textBaseline = 'middle';
+      ctx.lineJoin = 'round';
+      for (const o of keptObjects()) {
+        ctx.strokeStyle = '#f76707'; ctx.lineWidth = line; path(o.contour_px); ctx.stroke();
+        const label = `#${o.id} ${fmt(o.length)} × ${fmt(o.width)} ${units()}`;
+        ctx.lineWidth = font * 0.25; ctx.strokeStyle = 'rgba(0,0,0,0.8)'; ctx.fillStyle = '#fff';
+        ctx.strokeText(label, o.center_px[0], o.center_px[1]);
+        ctx.fillText(label, o.center_px[0], o.center_px[1]);
+      }
+      canvas.toBlob((blob) => (blob ? resolve(blob) : reject(new Error('canvas export failed'))), 'image/jpeg', 0.92);
+    });
+  }
+
+  ui.downloadCsv.addEventListener('click', () => download(new Blob([makeCsv()], { type: 'text/csv' }), `${baseName()}_camruler.csv`));
+  ui.downloadJson.addEventListener('click', () => download(new Blob([makeJson()], { type: 'application/json' }), `${baseName()}_camruler.json`));
+  ui.downloadSvg.addEventListener('click', () => download(new Blob([makeSvg()], { type: 'image/svg+xml' }), `${baseName()}_outlines.svg`));
+  ui.downloadImage.addEventListener('click', async () => {
+    try {
+      download(await makeAnnotatedImage(), `${baseName()}_annotated.jpg`);
+    } catch (e) {
+      showMessage('The annotated image could not be made in this browser.', 'Download the CSV or SVG instead.');
+    }
+  });
+  ui.restoreButton.addEventListener('click', () => { state.removed.clear(); render(); });
+
+  // ---------- input wiring ----------
+  ui.fileInput.addEventListener('change', () => { chooseFile(ui.fileInput.files[0]); ui.fileInput.value = ''; });
+  ui.cameraInput.addEventListener('change', () => { chooseFile(ui.cameraInput.files[0]); ui.cameraInput.value = ''; });
+  ui.measureButton.addEventListener('click', measure);
+  ui.reference.addEventListener('change', () => {
+    ui.customSize.hidden = ui.reference.value !== 'custom';
+    measure();
+  });
+  for (const input of [ui.customW, ui.customH, ui.units, ui.method, ui.objectHeight, ui.detector]) {
+    input.addEventListener('change', measure);
+  }
+  // Dropping anywhere on the page works; the drop zone shows where.
+  let dragDepth = 0;
+  document.addEventListener('dragenter', (e) => { e.preventDefault(); dragDepth++; ui.dropZone.classList.add('dragging'); });
+  document.addEventListener('dragleave', () => { if (--dragDepth <= 0) { dragDepth = 0; ui.dropZone.classList.remove('dragging'); } });
+  document.addEventListener('dragover', (e) => e.preventDefault());
+  document.addEventListener('drop', (e) => {
+    e.preventDefault();
+    dragDepth = 0;
+    ui.dropZone.classList.remove('dragging');
+    const file = e.dataTransfer && e.dataTransfer.files && e.dataTransfer.files[0];
+    if (file) chooseFile(file);
+  });
+  ui.dropZone.addEventListener('keydown', (e) => {
+    if (e.key === 'Enter' || e.key === ' ') { e.preventDefault(); ui.fileInput.click(); }
+  });
+  ui.photo.addEventListener('load', render);
+  window.addEventListener('resize', () => { renderOverlay(); renderRuler(); });
+
+  setStatus('idle', 'Choose a photo to start.');
+  loadHealth();
+})();
