@@ -1,0 +1,238 @@
+// POST /api/measure with the real pipeline behind the server: generated scenes with exact ground
+// truth, the JSON identical to `camruler measure --json`, each bad field, bad images, and
+// concurrent requests.
+#include "camruler/io/image_loader.h"
+#include "camruler/io/measure_json.h"
+#include "camruler/server/measure_service.h"
+#include "camruler/synth/scene.h"
+#include "server_test_util.h"
+
+#include <gtest/gtest.h>
+#include <httplib.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include <future>
+
+namespace camruler::server {
+namespace {
+
+using nlohmann::json;
+
+struct Scene {
+  std::string jpeg;
+  synth::SceneTruth truth;
+};
+
+// Rendered once per seed: rendering costs more than measuring.
+const Scene& scene(uint64_t seed) {
+  static std::map<uint64_t, Scene> cache;
+  static std::mutex mutex;
+  std::lock_guard lock(mutex);
+  auto it = cache.find(seed);
+  if (it != cache.end()) return it->second;
+  synth::RandomSceneOptions options;
+  options.width = 1200;
+  options.height = 900;
+  synth::SceneSpec spec = synth::random_scene(options, seed);
+  spec.supersample = 1;
+  synth::RenderedScene rendered = synth::render_scene(spec);
+  std::vector<uchar> bytes;
+  cv::imencode(".jpg", rendered.bgr, bytes, {cv::IMWRITE_JPEG_QUALITY, 92});
+  return cache[seed] = {std::string(bytes.begin(), bytes.end()), rendered.truth};
+}
+
+class MeasureApiTest : public ::testing::Test {
+ protected:
+  void start(MeasureServiceOptions service = {}, RequestGateOptions gate = {}) {
+    ServerOptions options;
+    options.gate = gate;
+    ServerHandlers handlers;
+    handlers.measure = make_measure_handler(service);
+    server_ = std::make_unique<testing::RunningServer>(options, handlers);
+    ASSERT_TRUE(server_->ok());
+  }
+  httplib::Result post(const std::string& image,
+                       std::vector<std::pair<std::string, std::string>> fields = {},
+                       const std::string& name = "scene.jpg") {
+    httplib::Client client("127.0.0.1", server_->port());
+    client.set_read_timeout(120);
+    httplib::MultipartFormDataItems items{{"image", image, name, "image/jpeg"}};
+    for (auto& [k, v] : fields) items.push_back({k, v, "", ""});
+    return client.Post("/api/measure", items);
+  }
+  std::unique_ptr<testing::RunningServer> server_;
+};
+
+TEST_F(MeasureApiTest, AGeneratedSceneIsMeasuredWithinTolerance) {
+  start();
+  const Scene& s = scene(102);
+  auto res = post(s.jpeg);
+  ASSERT_TRUE(res);
+  ASSERT_EQ(res->status, 200) << res->body.substr(0, 400);
+  const json report = json::parse(res->body);
+  EXPECT_EQ(report["schema"], io::kMeasureSchema);
+  EXPECT_EQ(report["image"]["name"], "scene.jpg");
+  EXPECT_EQ(report["image"]["width"], 1200);
+  EXPECT_EQ(report["units"], "mm");
+  EXPECT_FALSE(report.contains("error"));
+  ASSERT_EQ(report["objects"].size(), s.truth.objects.size());
+  for (const synth::ObjectTruth& truth : s.truth.objects) {
+    const json* best = nullptr;
+    double best_d = 1e9;
+    for (const json& o : report["objects"]) {
+      const double d = std::hypot(o["center_px"][0].get<double>() - truth.center_in_image.x,
+                                  o["center_px"][1].get<double>() - truth.center_in_image.y);
+      if (d < best_d) best_d = d, best = &o;
+    }
+    ASSERT_LT(best_d, 15.0) << truth.kind;
+    if (truth.kind == "triangle")
+      continue;  // the truth's length/width of a triangle differ in definition
+    const double L = truth.metrics.length_mm, W = truth.metrics.width_mm;
+    EXPECT_NEAR((*best)["length"].get<double>(), L, std::max(1.5, 0.03 * L)) << truth.kind;
+    EXPECT_NEAR((*best)["width"].get<double>(), W, std::max(1.5, 0.03 * W)) << truth.kind;
+  }
+}
+
+TEST_F(MeasureApiTest, TheJsonIsExactlyWhatTheCliWrites) {
+  start();
+  const Scene& s = scene(102);
+  auto res = post(s.jpeg, {{"units", "cm"}, {"reference", "a4"}}, "dir/photo.jpg");
+  ASSERT_TRUE(res);
+  ASSERT_EQ(res->status, 200);
+  auto decoded = io::decode_image(std::vector<uint8_t>(s.jpeg.begin(), s.jpeg.end()), "photo.jpg");
+  ASSERT_TRUE(std::holds_alternative<cv::Mat>(decoded));
+  const measure::MeasureOptions defaults;  // A4, plane: what the server uses with no fields
+  const json direct =
+      io::measure_report_to_json(measure::measure_image(std::get<cv::Mat>(decoded), defaults),
+                                 LengthUnit::kCentimetre, "photo.jpg");
+  EXPECT_EQ(json::parse(res->body), direct);
+}
+
+TEST_F(MeasureApiTest, APhotoWithoutASheetIs422WithMessageAndHint) {
+  start();
+  cv::Mat grey(480, 640, CV_8UC3, cv::Scalar(90, 90, 90));
+  std::vector<uchar> bytes;
+  cv::imencode(".png", grey, bytes);
+  auto res = post(std::string(bytes.begin(), bytes.end()), {}, "grey.png");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 422);
+  const json body = json::parse(res->body);
+  EXPECT_EQ(body["schema"], io::kMeasureSchema);  // still the report, for the page to show
+  EXPECT_EQ(body["error"]["code"], "no_reference");
+  EXPECT_EQ(body["error"]["status"], 422);
+  EXPECT_FALSE(body["error"]["message"].get<std::string>().empty());
+  EXPECT_NE(body["error"]["hint"].get<std::string>().find("four corners"), std::string::npos);
+  EXPECT_TRUE(body["objects"].empty());
+}
+
+TEST_F(MeasureApiTest, BadFieldsAreNamedIn400s) {
+  start();
+  const std::string jpeg = scene(102).jpeg;
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"reference", "banana"},     {"reference", "disc:24.26"},
+      {"units", "furlong"},        {"method", "magic"},
+      {"detector", "best"},        {"object_height_mm", "-3"},
+      {"object_height_mm", "1e9"}, {"min_confidence", "2"},
+      {"min_confidence", "abc"},   {"colour", "red"}};
+  for (const auto& [field, value] : bad) {
+    auto res = post(jpeg, {{field, value}});
+    ASSERT_TRUE(res);
+    EXPECT_EQ(res->status, 400) << field << "=" << value;
+    const json body = json::parse(res->body);
+    EXPECT_EQ(body["error"]["code"], "bad_field") << field;
+    EXPECT_NE(body["error"]["message"].get<std::string>().find(field), std::string::npos) << field;
+  }
+  auto model = post(jpeg, {{"detector", "model"}});
+  ASSERT_TRUE(model);
+  EXPECT_EQ(model->status, 400);
+  EXPECT_EQ(json::parse(model->body)["error"]["code"], "no_model");
+}
+
+TEST_F(MeasureApiTest, UndecodableImagesAreRefused) {
+  start();
+  const std::string jpeg = scene(102).jpeg;
+  auto cut = post(jpeg.substr(0, jpeg.size() / 2));
+  ASSERT_TRUE(cut);
+  EXPECT_EQ(cut->status, 400);
+  EXPECT_EQ(json::parse(cut->body)["error"]["code"], "truncated_image");
+  // PNG magic, zero size in the header, no image after it.
+  auto garbage = post(std::string("\x89PNG\r\n\x1A\n", 8) + std::string(200, '\0'), {}, "x.png");
+  ASSERT_TRUE(garbage);
+  EXPECT_EQ(garbage->status, 415);
+  EXPECT_EQ(json::parse(garbage->body)["error"]["code"], "unsupported_media_type");
+}
+
+TEST_F(MeasureApiTest, ImagesOverTheMegapixelLimitAre413) {
+  MeasureServiceOptions service;
+  service.max_megapixels = 0.5;
+  start(service);
+  auto big = post(scene(102).jpeg);  // 1.08 megapixels over a 0.5 limit
+  ASSERT_TRUE(big);
+  EXPECT_EQ(big->status, 413);
+  EXPECT_EQ(json::parse(big->body)["error"]["code"], "image_too_large");
+}
+
+TEST_F(MeasureApiTest, ConcurrentMeasurementsAgreeWithEachOther) {
+  start({}, {.workers = 2, .max_waiting = 16});
+  const std::string a = scene(102).jpeg, b = scene(7).jpeg;
+  std::vector<std::future<std::pair<int, std::string>>> futures;
+  for (int i = 0; i < 8; ++i)
+    futures.push_back(std::async(std::launch::async, [&, i] {
+      auto res = post(i % 2 ? a : b);
+      return res ? std::make_pair(res->status, res->body) : std::make_pair(-1, std::string());
+    }));
+  std::string first_a, first_b;
+  for (int i = 0; i < 8; ++i) {
+    auto [status, body] = futures[size_t(i)].get();
+    ASSERT_EQ(status, 200) << i;
+    std::string& first = i % 2 ? first_a : first_b;
+    if (first.empty()) first = body;
+    EXPECT_EQ(body, first) << "request " << i << " differs from the same photo's first answer";
+  }
+  EXPECT_NE(first_a, first_b);
+}
+
+TEST(ParseMeasureFields, DefaultsAndConversions) {
+  auto parsed = parse_measure_fields({}, false);
+  ASSERT_TRUE(std::holds_alternative<MeasureRequest>(parsed));
+  const MeasureRequest& r = std::get<MeasureRequest>(parsed);
+  EXPECT_EQ(r.options.reference.name, "a4");
+  EXPECT_EQ(r.unit, LengthUnit::kMillimetre);
+  EXPECT_EQ(r.options.method, measure::MeasureMethod::kPlane);
+  EXPECT_FALSE(r.use_detector);
+  EXPECT_FALSE(r.options.object_height_mm);
+
+  auto custom = parse_measure_fields({{"reference", "100x150"},
+                                      {"unit", "in"},
+                                      {"method", "bbox"},
+                                      {"object_height_mm", "12.5"},
+                                      {"min_confidence", "0.7"},
+                                      {"detector", "none"}},
+                                     true);
+  ASSERT_TRUE(std::holds_alternative<MeasureRequest>(custom));
+  const MeasureRequest& c = std::get<MeasureRequest>(custom);
+  EXPECT_DOUBLE_EQ(c.options.reference.short_mm, 100);
+  EXPECT_DOUBLE_EQ(c.options.reference.long_mm, 150);
+  EXPECT_EQ(c.unit, LengthUnit::kInch);
+  EXPECT_EQ(c.options.method, measure::MeasureMethod::kBbox);
+  EXPECT_DOUBLE_EQ(*c.options.object_height_mm, 12.5);
+  EXPECT_DOUBLE_EQ(c.options.min_confidence, 0.7);
+  EXPECT_FALSE(c.use_detector);  // the model is there, but the user chose none
+
+  auto with_model = parse_measure_fields({}, true);
+  EXPECT_TRUE(std::get<MeasureRequest>(with_model).use_detector);
+  auto empty_height = parse_measure_fields({{"object_height_mm", ""}}, false);
+  EXPECT_FALSE(std::get<MeasureRequest>(empty_height).options.object_height_mm);
+}
+
+TEST(MeasureFailureHint, EveryFailureHasOne) {
+  using measure::MeasureFailure;
+  EXPECT_EQ(measure_failure_hint(MeasureFailure::kNone), "");
+  for (MeasureFailure f : {MeasureFailure::kNoReference, MeasureFailure::kLowConfidence,
+                           MeasureFailure::kMultipleReferences, MeasureFailure::kPartialReference,
+                           MeasureFailure::kInvalidOptions})
+    EXPECT_FALSE(measure_failure_hint(f).empty());
+}
+
+}  // namespace
+}  // namespace camruler::server
