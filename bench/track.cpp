@@ -66,6 +66,9 @@ void BM_BotSortUpdate50ObjectsNoFrames(benchmark::State& state) {
 BENCHMARK(BM_BotSortUpdate50ObjectsNoFrames)->Unit(benchmark::kMillisecond);
 
 void BM_CameraMotion640x480(benchmark::State& state) {
+  // Arg 1: OpenCV single-threaded, so that CPU time is all the work even on a loaded machine.
+  const int threads_before = cv::getNumThreads();
+  if (state.range(0) == 1) cv::setNumThreads(1);
   synth::TrackSequenceOptions options;
   options.frames = 30;
   const synth::TrackSequence seq = synth::make_track_sequence(options, 9);
@@ -86,8 +89,13 @@ void BM_CameraMotion640x480(benchmark::State& state) {
     }
   }
   state.counters["mean_error_px"] = estimated ? error / double(estimated) : 0;
+  cv::setNumThreads(threads_before);
 }
-BENCHMARK(BM_CameraMotion640x480)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CameraMotion640x480)
+    ->ArgName("single_thread")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond);
 
 void BM_GatedAssignment(benchmark::State& state) {
   const int n = int(state.range(0));
