@@ -87,7 +87,11 @@ int run_detect(const DetectArgs& a) {
   auto detector = detect::YoloDetector::create(options, &error);
   if (!detector) {
     std::cerr << "camruler detect: " << error << ".\n";
-    return error.find("must be") != std::string::npos ? kExitUsage : kExitModel;
+    // Option values the model cannot take (thresholds, an input size) are usage errors.
+    const bool usage = error.find("must be") != std::string::npos ||
+                       error.find("input size") != std::string::npos ||
+                       error.find("cannot run at") != std::string::npos;
+    return usage ? kExitUsage : kExitModel;
   }
   if (!a.annotate.empty()) {
     std::error_code ec;
