@@ -77,7 +77,7 @@ void expect_corners_where_truth_says(const SceneSpec& spec) {
         break;
       }
     }
-    EXPECT_NEAR(crossing, 0.0, 0.3) << "edge " << e;
+    EXPECT_NEAR(crossing, 0.0, 0.15) << "edge " << e;
   }
 }
 
