@@ -14,11 +14,13 @@
 #include "camruler/io/image_loader.h"
 #include "camruler/stereo/distance_model.h"
 #include "camruler/stereo/ncc_matcher.h"
+#include "camruler/stereo/synthetic_evaluation.h"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -35,6 +37,8 @@ struct Options {
   std::string kitti, middlebury, shared;
   std::string method = "patches";
   bool per_object = false;
+  bool synthetic = false;
+  uint64_t seed = 1;
 };
 
 double median_of(std::vector<double> v) {
@@ -337,6 +341,80 @@ int eval_middlebury(const std::string& dir, stereo::MatchOptions match) {
   return kExitOk;
 }
 
+// --- generated scenes --------------------------------------------------------------------------
+
+int eval_synthetic(uint64_t seed) {
+  const char* names[] = {"pinhole", "linear", "mlp"};
+  std::cout << "Generated stereo scenes: 640x480, f = 550 px, baseline 75 mm, reference object "
+               "200 x 150 mm at 50, 65, ..., 200 cm; test objects 120x90, 160x110, 90x140 mm "
+               "across the image at 50, 60, ..., 200 cm; exact boxes, NCC whole-box match\n";
+  int rc = kExitOk;
+  for (bool calibrated : {true, false}) {
+    stereo::SyntheticStereoOptions options;
+    options.calibrated = calibrated;
+    options.seed = seed;
+    const stereo::SyntheticStereoReport r = stereo::evaluate_synthetic_stereo(options);
+    std::cout << "\n"
+              << (calibrated ? "calibrated (rectified with the rig's calibration)"
+                             : "uncalibrated (raw frames: right camera turned ~0.4 deg, "
+                               "k1 = -0.06; pinhole with the nominal f and B)")
+              << "\n";
+    if (!r.ok) {
+      std::cout << "failed: " << r.reason << "\n";
+      rc = kExitPartial;
+      continue;
+    }
+    std::cout << "mlp training loss (standardised MSE) " << fixed(r.mlp.final_loss, 5) << " after "
+              << r.mlp.loss_per_epoch.size() << " epochs\n";
+    std::cout << "distance_cm  objects  distance error % (pinhole  linear  mlp)\n";
+    std::map<int, std::vector<const stereo::SyntheticObjectResult*>> by_distance;
+    for (const auto& obj : r.objects)
+      by_distance[int(std::lround(obj.distance_mm / 10))].push_back(&obj);
+    std::array<std::array<std::vector<double>, 3>, 3> acc;  // model, quantity
+    int unmatched = 0;
+    for (const auto& [cm, objs] : by_distance) {
+      std::array<std::vector<double>, 3> err;
+      for (const auto* obj : objs) {
+        if (!obj->matched) {
+          ++unmatched;
+          continue;
+        }
+        for (int m = 0; m < 3; ++m) {
+          const auto& e = obj->estimates[size_t(m)];
+          if (!e) continue;
+          err[size_t(m)].push_back(100 -
+                                   stereo::accuracy_percent(e->distance_mm, obj->distance_mm));
+          acc[size_t(m)][0].push_back(stereo::accuracy_percent(e->distance_mm, obj->distance_mm));
+          acc[size_t(m)][1].push_back(stereo::accuracy_percent(e->width_mm, obj->width_mm));
+          acc[size_t(m)][2].push_back(stereo::accuracy_percent(e->height_mm, obj->height_mm));
+        }
+      }
+      auto mean = [](const std::vector<double>& v) {
+        double sum = 0;
+        for (double x : v) sum += x;
+        return v.empty() ? std::nan("") : sum / double(v.size());
+      };
+      std::cout << "  " << cm << (cm < 100 ? "         " : "        ") << objs.size() << "        "
+                << fixed(mean(err[0]), 2) << "    " << fixed(mean(err[1]), 2) << "    "
+                << fixed(mean(err[2]), 2) << "\n";
+    }
+    std::cout << "model     mean accuracy: distance  width   height\n";
+    for (int m = 0; m < 3; ++m) {
+      auto mean = [](const std::vector<double>& v) {
+        double sum = 0;
+        for (double x : v) sum += x;
+        return v.empty() ? std::nan("") : sum / double(v.size());
+      };
+      std::cout << names[m] << std::string(10 - std::string(names[m]).size(), ' ')
+                << "               " << fixed(mean(acc[size_t(m)][0]), 2) << "%   "
+                << fixed(mean(acc[size_t(m)][1]), 2) << "%  " << fixed(mean(acc[size_t(m)][2]), 2)
+                << "%\n";
+    }
+    std::cout << "unmatched objects: " << unmatched << "\n";
+  }
+  return rc;
+}
+
 RunFn setup_eval_stereo(CLI::App& sub) {
   auto o = std::make_shared<Options>();
   sub.add_option("--kitti", o->kitti, "KITTI object folder (image_2 image_3 calib label_2)");
@@ -346,6 +424,8 @@ RunFn setup_eval_stereo(CLI::App& sub) {
   sub.add_option("--method", o->method, "NCC matching on KITTI: patches or box (the paper's)")
       ->capture_default_str();
   sub.add_flag("--per-object", o->per_object, "print every KITTI object");
+  sub.add_flag("--synthetic", o->synthetic, "the paper's tables on generated stereo scenes");
+  sub.add_option("--seed", o->seed, "seed of the generated scenes")->capture_default_str();
   return [o] {
     std::string kitti = o->kitti, middlebury = o->middlebury;
     if (!o->shared.empty()) {
@@ -353,8 +433,8 @@ RunFn setup_eval_stereo(CLI::App& sub) {
       if (middlebury.empty())
         middlebury = (fs::path(o->shared) / "data" / "middlebury_dev").string();
     }
-    if (kitti.empty() && middlebury.empty()) {
-      std::cerr << "camruler eval stereo: give --kitti, --middlebury or --shared.\n";
+    if (kitti.empty() && middlebury.empty() && !o->synthetic) {
+      std::cerr << "camruler eval stereo: give --synthetic, --kitti, --middlebury or --shared.\n";
       return int(kExitUsage);
     }
     stereo::MatchOptions match;
@@ -368,6 +448,10 @@ RunFn setup_eval_stereo(CLI::App& sub) {
     }
     match.band_px = 2;
     int rc = kExitOk;
+    if (o->synthetic) {
+      rc = std::max(rc, eval_synthetic(o->seed));
+      if (!kitti.empty() || !middlebury.empty()) std::cout << "\n";
+    }
     if (!kitti.empty()) {
       if (!fs::exists(kitti)) {
         std::cerr << "camruler eval stereo: " << kitti << " does not exist\n";

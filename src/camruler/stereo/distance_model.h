@@ -59,7 +59,13 @@ struct DistanceModel {
 };
 
 struct FitOptions {
-  MlpTrainOptions mlp;              // the paper's settings by default
+  // The paper's settings (Adam, lr 0.001, 1000 epochs); one sample per step, since a reference
+  // set has only about a dozen samples (a Keras batch of 32 would make 1000 steps in all).
+  MlpTrainOptions mlp = [] {
+    MlpTrainOptions m;
+    m.batch_size = 1;
+    return m;
+  }();
   std::vector<int> hidden{16, 16};  // hidden layer sizes
   uint64_t seed = 7;                // initial weights
 };

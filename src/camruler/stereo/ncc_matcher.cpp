@@ -121,7 +121,11 @@ StereoMatch match_in_right(const cv::Mat& left_gray, const cv::Mat& right_gray,
   StereoMatch match;
   CV_Assert(left_gray.type() == CV_8UC1 && right_gray.type() == CV_8UC1);
   const cv::Rect2d image(0, 0, left_gray.cols, left_gray.rows);
-  const cv::Rect2d visible = box_in_left & image;
+  const double mx = box_in_left.width * std::max(0.0, options.margin_fraction);
+  const double my = box_in_left.height * std::max(0.0, options.margin_fraction);
+  const cv::Rect2d visible = cv::Rect2d(box_in_left.x - mx, box_in_left.y - my,
+                                        box_in_left.width + 2 * mx, box_in_left.height + 2 * my) &
+                             image;
   if (visible.width < 4 || visible.height < 4) {
     match.reason = "the box is (almost) outside the left image";
     return match;

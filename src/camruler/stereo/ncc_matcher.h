@@ -23,8 +23,11 @@ enum class MatchMethod { kWholeBox, kPatches };
 const char* match_method_name(MatchMethod method);
 
 struct MatchOptions {
-  double min_score = 0.5;       // gate on the correlation coefficient
-  int band_px = 3;              // rows searched above and below the box's rows
+  double min_score = 0.5;  // gate on the correlation coefficient
+  int band_px = 3;         // rows searched above and below the box's rows
+  // The template is the box grown by this fraction of its size on each side: the object's
+  // outline, not only its inside, then carries the match (needed for untextured objects).
+  double margin_fraction = 0;
   double min_disparity_px = 0;  // search range of x_left - x_right
   double max_disparity_px = 0;  // 0: up to the box's own x (the whole row to its left)
   MatchMethod method = MatchMethod::kWholeBox;
