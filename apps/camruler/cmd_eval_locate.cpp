@@ -100,12 +100,13 @@ int run_eval_locate(const EvalLocateArgs& a) {
   locate_options.anchor = a.anchor == "top" ? plane::CorrectionAnchor::kTopFace
                                             : plane::CorrectionAnchor::kSilhouetteHalf;
 
-  Sum naive, ratio, corrected, cuboid, size_err, height_err;
+  Sum naive, ratio, corrected, corrected_pose, cuboid, size_err, height_err;
   int truths = 0, missed = 0, spurious = 0, no_board = 0, unreliable = 0;
   double locate_ms = 0;
   if (!a.quiet) {
-    std::printf("%-5s %-3s %6s %6s | %-23s | %-23s | %-23s | %s\n", "image", "obj", "tilt", "h_mm",
-                "naive dx dy err", "corrected dx dy err", "cuboid dx dy err", "cuboid L W H err");
+    std::printf("%-5s %-3s %6s %6s | %-23s | %-23s | %-6s | %-23s | %s\n", "image", "obj", "tilt",
+                "h_mm", "naive dx dy err", "M-Calib dx dy err", "+pose", "cuboid dx dy err",
+                "cuboid L W H err");
   }
   for (int i = 0; i < a.images; ++i) {
     const uint64_t seed = a.seed + uint64_t(i);
@@ -136,8 +137,14 @@ int run_eval_locate(const EvalLocateArgs& a) {
     locate_ms += report.timings.total_ms;
     if (!a.dump.empty()) {
       cv::imwrite(a.dump + "/scene_" + std::to_string(i) + ".png", scene.bgr);
-      cv::imwrite(a.dump + "/annotated_" + std::to_string(i) + ".png",
-                  io::annotate_locate(scene.bgr, c, report));
+      const cv::Mat annotated = io::annotate_locate(scene.bgr, c, report);
+      cv::imwrite(a.dump + "/annotated_" + std::to_string(i) + ".png", annotated);
+      for (const auto& ob : report.objects) {
+        const cv::Rect r =
+            (ob.box_in_image + cv::Size(40, 40) - cv::Point(20, 20)) & cv::Rect(0, 0, w, h);
+        cv::imwrite(a.dump + "/object_" + std::to_string(i) + "_" + std::to_string(ob.id) + ".png",
+                    annotated(r));
+      }
     }
     std::vector<bool> used(report.objects.size(), false);
     for (size_t t = 0; t < scene.boxes.size(); ++t) {
@@ -171,6 +178,12 @@ int run_eval_locate(const EvalLocateArgs& a) {
         corrected.add(e);
         std::snprintf(corr, sizeof corr, "%7.2f %7.2f %7.2f", e.dx, e.dy, e.err);
       }
+      char pose_err[32] = "     -";
+      if (ob.corrected_pose_center_mm) {
+        const Errors e = error_of(*ob.corrected_pose_center_mm, want);
+        corrected_pose.add(e);
+        std::snprintf(pose_err, sizeof pose_err, "%6.2f", e.err);
+      }
       if (ob.cuboid) {
         const Errors e = error_of(ob.cuboid->center_in_plane, want);
         cuboid.add(e);
@@ -185,9 +198,9 @@ int run_eval_locate(const EvalLocateArgs& a) {
         std::snprintf(dims, sizeof dims, "%5.2f %5.2f %5.2f", dl, dw, dh);
       }
       if (!a.quiet)
-        std::printf("%-5d %-3zu %6.1f %6.1f | %7.2f %7.2f %7.2f | %-23s | %-23s | %s%s\n", i, t + 1,
-                    scene.tilt_deg, truth.box.height_mm, en.dx, en.dy, en.err, corr, cub, dims,
-                    ob.reliable ? "" : "  (unreliable)");
+        std::printf("%-5d %-3zu %6.1f %6.1f | %7.2f %7.2f %7.2f | %-23s | %-6s | %-23s | %s%s\n", i,
+                    t + 1, scene.tilt_deg, truth.box.height_mm, en.dx, en.dy, en.err, corr,
+                    pose_err, cub, dims, ob.reliable ? "" : "  (unreliable)");
     }
     for (bool u : used) spurious += !u;
   }
@@ -196,7 +209,8 @@ int run_eval_locate(const EvalLocateArgs& a) {
       naive.n, a.images);
   std::printf("%-22s %8s %8s %8s %8s %5s\n", "method", "dx", "dy", "error", "worst", "n");
   std::cout << naive.row("naive (silhouette)") << ratio.row("naive, ratio r only")
-            << corrected.row("M-Calib corrected") << cuboid.row("cuboid fit");
+            << corrected.row("M-Calib (uniform V_ul)")
+            << corrected_pose.row("M-Calib + pose height") << cuboid.row("cuboid fit");
   std::printf("paper (Table 3): traditional 12.54, regression 2.34, M-Calib 1.55 mm\n");
   if (size_err.n)
     std::printf("cuboid size: mean |dL| %.3f  |dW| %.3f  |dH| %.3f mm\n", size_err.dx / size_err.n,

@@ -31,39 +31,45 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-// Robust least-squares fit of one colour class's per-square medians: quadratic when there are
-// enough squares, else constant; squares far off the fit (covered by objects) are dropped.
+// Robust fit of one colour class's per-square medians: squares covered by objects are outliers.
+// Starts from the class median (unaffected by up to half the squares being covered), keeps the
+// squares near it, then fits a quadratic to those (constant when too few) and re-selects
+// squares by their distance to the fit, a few times.
 cv::Matx<double, 3, 6> robust_field(const std::vector<cv::Point2d>& at,
                                     const std::vector<cv::Vec3d>& value) {
   const int terms = at.size() >= 15 ? 6 : 1;
-  std::vector<bool> use(at.size(), true);
   cv::Matx<double, 3, 6> c = cv::Matx<double, 3, 6>::zeros();
-  for (int iter = 0; iter < 4; ++iter) {
+  for (int ch = 0; ch < 3; ++ch) {
+    std::vector<double> v;
+    for (const cv::Vec3d& x : value) v.push_back(x[ch]);
+    c(ch, 0) = median(v);
+  }
+  std::vector<bool> use(at.size(), true);
+  for (int iter = 0; iter < 5; ++iter) {
+    std::vector<double> residual(at.size());
+    for (size_t k = 0; k < at.size(); ++k) residual[k] = cv::norm(eval(c, at[k]) - value[k]);
+    std::vector<double> used;
+    for (size_t k = 0; k < at.size(); ++k)
+      if (use[k]) used.push_back(residual[k]);
+    const double limit = std::max(6.0, 2.5 * 1.4826 * median(used));
     int n = 0;
-    for (bool u : use) n += u;
-    if (n < terms) break;
-    cv::Mat a(n, terms, CV_64F), b(n, 3, CV_64F);
+    for (size_t k = 0; k < at.size(); ++k) n += (use[k] = residual[k] <= limit);
+    const int t = n >= 2 * terms ? terms : 1;
+    if (n < t) break;
+    cv::Mat a(n, t, CV_64F), b(n, 3, CV_64F);
     int r = 0;
     for (size_t k = 0; k < at.size(); ++k) {
       if (!use[k]) continue;
       const cv::Vec<double, 6> f = basis(at[k]);
-      for (int t = 0; t < terms; ++t) a.at<double>(r, t) = f[t];
+      for (int q = 0; q < t; ++q) a.at<double>(r, q) = f[q];
       for (int ch = 0; ch < 3; ++ch) b.at<double>(r, ch) = value[k][ch];
       ++r;
     }
     cv::Mat x;
     cv::solve(a, b, x, cv::DECOMP_SVD);
     c = cv::Matx<double, 3, 6>::zeros();
-    for (int t = 0; t < terms; ++t)
-      for (int ch = 0; ch < 3; ++ch) c(ch, t) = x.at<double>(t, ch);
-    std::vector<double> residual(at.size());
-    std::vector<double> used;
-    for (size_t k = 0; k < at.size(); ++k) {
-      residual[k] = cv::norm(eval(c, at[k]) - value[k]);
-      if (use[k]) used.push_back(residual[k]);
-    }
-    const double limit = std::max(8.0, 3.0 * 1.4826 * median(used));
-    for (size_t k = 0; k < at.size(); ++k) use[k] = residual[k] <= limit;
+    for (int q = 0; q < t; ++q)
+      for (int ch = 0; ch < 3; ++ch) c(ch, q) = x.at<double>(q, ch);
   }
   return c;
 }

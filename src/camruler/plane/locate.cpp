@@ -93,6 +93,33 @@ std::optional<cv::Point2d> plane_point_at_height(const PlaneCalibration& cal,
   return cv::Point2d(eye[0] + t * ray[0], eye[1] + t * ray[1]);
 }
 
+std::optional<double> height_from_vertical(const PlaneCalibration& cal,
+                                           const cv::Point2d& bottom_px,
+                                           const cv::Point2d& top_px) {
+  if (!cal.pose) return std::nullopt;
+  const auto ground = plane_point_at_height(cal, bottom_px, 0);
+  if (!ground) return std::nullopt;
+  cv::Point2d top = top_px;
+  const CameraPose& pose = *cal.pose;
+  if (!pose.distortion.empty()) {
+    std::vector<cv::Point2d> in{top_px}, out;
+    cv::undistortPoints(in, out, cv::Mat(pose.camera_matrix), pose.distortion, cv::noArray(),
+                        cv::Mat(pose.camera_matrix));
+    top = out[0];
+  }
+  // Image of (ground, h) is (A + h B) / (a + h b) in homogeneous terms; top (a + h b) = A + h B
+  // is linear in h.
+  const cv::Matx33d& k = pose.camera_matrix;
+  const cv::Vec3d base = k * (pose.rotation_cam_from_plane * cv::Vec3d(ground->x, ground->y, 0) +
+                              pose.translation_cam_from_plane);
+  const cv::Vec3d dir = k * (pose.rotation_cam_from_plane * cv::Vec3d(0, 0, double(cal.up_sign)));
+  const cv::Point2d lhs(top.x * dir[2] - dir[0], top.y * dir[2] - dir[1]);
+  const cv::Point2d rhs(base[0] - top.x * base[2], base[1] - top.y * base[2]);
+  const double den = lhs.dot(lhs);
+  if (den < 1e-12) return std::nullopt;
+  return rhs.dot(lhs) / den;
+}
+
 LocateReport locate_objects(const PlaneCalibration& cal, const cv::Mat& bgr,
                             const LocateOptions& options,
                             const std::vector<detect::Detection>* detections) {
@@ -192,6 +219,18 @@ LocateReport locate_objects(const PlaneCalibration& cal, const cv::Mat& bgr,
       } else {
         o.corrected_center_in_image = o.naive_center_in_image + 0.5 * *v_ul;
         o.corrected_center_mm = plane_from_pixel(cal, *o.corrected_center_in_image);
+      }
+      if (cal.pose) {
+        o.height_from_shift_mm =
+            height_from_vertical(cal, *o.shift_end_in_image, *o.shift_start_in_image);
+        if (o.height_from_shift_mm && *o.height_from_shift_mm > 0) {
+          std::vector<cv::Point2d> footprint;
+          for (const cv::Point& p : o.top_face)
+            if (auto q = plane_point_at_height(cal, cv::Point2d(p), *o.height_from_shift_mm))
+              footprint.push_back(*q);
+          if (footprint.size() == o.top_face.size())
+            o.corrected_pose_center_mm = polygon_centroid(footprint);
+        }
       }
     } else {
       o.warnings.push_back(faces.note.empty() ? "no shift between top face and sides" : faces.note);

@@ -54,7 +54,13 @@ struct LocatedObject {
   cv::Point2d ratio_center_mm;  // the paper's P_r = (P - O_r) r of the silhouette centre
   std::optional<cv::Point2d> shift_start_in_image, shift_end_in_image;  // V_ul
   std::optional<cv::Point2d> corrected_center_in_image;
-  std::optional<cv::Point2d> corrected_center_mm;
+  std::optional<cv::Point2d> corrected_center_mm;  // the paper's uniform shift by V_ul
+  // With the camera pose: V_ul gives the height (its start lies on the top face, its end on the
+  // plane below it), and the top face's outline, brought down from that height by the pose,
+  // gives the footprint; exact under perspective, where a uniform shift is not (a vertical edge's
+  // image length changes across the image by tens of percent at 20-40 degrees of tilt).
+  std::optional<cv::Point2d> corrected_pose_center_mm;
+  std::optional<double> height_from_shift_mm;
   std::optional<Cuboid> cuboid;
   double cuboid_rms_px = 0;
   bool reliable = true;
@@ -79,6 +85,11 @@ struct LocateReport {
 LocateReport locate_objects(const PlaneCalibration& calibration, const cv::Mat& bgr,
                             const LocateOptions& options,
                             const std::vector<detect::Detection>* detections = nullptr);
+
+// Height (mm) of the point seen at `top_px` standing vertically above the plane point seen at
+// `bottom_px` (least squares along the vertical's image line); needs the pose.
+std::optional<double> height_from_vertical(const PlaneCalibration& calibration,
+                                           const cv::Point2d& bottom_px, const cv::Point2d& top_px);
 
 // Ray through `pixel` meets the plane raised by height_mm (towards the camera); needs the pose.
 std::optional<cv::Point2d> plane_point_at_height(const PlaneCalibration& calibration,
