@@ -1,12 +1,18 @@
 // `camruler track` and `camruler eval track` as a user runs them: exit codes and messages.
 #include <gtest/gtest.h>
 
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -89,6 +95,40 @@ TEST_F(CliTrack, TracksDetectionsAndEvaluatesThem) {
   EXPECT_NE(read("out.txt").find("MOTA  1.000  IDF1  1.000  IDSW    0"), std::string::npos)
       << read("out.txt");
   EXPECT_EQ(run("eval track --gt " + path("missing.txt") + " --pred " + path("pred.txt")), 3);
+}
+
+// YOLOv8n on a short pan over the Ultralytics bus photo: the people and the bus keep their IDs.
+TEST_F(CliTrack, ModelOnVideoKeepsIds) {
+  const std::string shared = CAMRULER_SHARED_DIR;
+  const std::string model = shared + "/models/yolov8n-coco-opset12.onnx";
+  const std::string photo = shared + "/data/bus.jpg";
+  if (!fs::exists(model) || !fs::exists(photo))
+    GTEST_SKIP() << "../shared/models/yolov8n-coco-opset12.onnx or ../shared/data/bus.jpg absent";
+  const cv::Mat bus = cv::imread(photo);
+  ASSERT_GE(bus.cols, 520);
+  ASSERT_GE(bus.rows, 680);
+  {
+    cv::VideoWriter w(path("pan.avi"), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 30,
+                      cv::Size(480, 640));
+    ASSERT_TRUE(w.isOpened());
+    for (int f = 0; f < 10; ++f) w.write(bus(cv::Rect(10 + 3 * f, 20 + 2 * f, 480, 640)).clone());
+  }
+  ASSERT_EQ(run("track " + path("pan.avi") + " --model " + model + " -o " + path("t.txt") +
+                " --annotated " + path("annotated.avi")),
+            0)
+      << read("err.txt");
+  EXPECT_TRUE(fs::file_size(path("annotated.avi")) > 0);
+  std::map<int, std::set<int>> frames_of_id;
+  std::istringstream lines(read("t.txt"));
+  std::string line;
+  while (std::getline(lines, line)) {
+    int frame = 0, id = 0;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%d,%d,", &frame, &id), 2) << line;
+    frames_of_id[id].insert(frame);
+  }
+  int everywhere = 0;
+  for (const auto& [id, frames] : frames_of_id) everywhere += frames.size() == 10;
+  EXPECT_GE(everywhere, 3) << "at least the bus and two people tracked in all 10 frames";
 }
 
 }  // namespace
