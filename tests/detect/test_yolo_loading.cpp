@@ -4,6 +4,8 @@
 #include "onnx_builder.h"
 
 #include <gtest/gtest.h>
+#include <opencv2/core/version.hpp>
+#include <opencv2/dnn.hpp>
 
 #include <cmath>
 #include <fstream>
@@ -27,6 +29,32 @@ cv::Mat cells(int size, std::initializer_list<cv::Rect> white) {
   cv::Mat image(size, size, CV_8UC3, cv::Scalar::all(0));
   for (const cv::Rect& r : white) image(r).setTo(cv::Scalar::all(255));
   return image;
+}
+
+// The fakes are only worth testing with if stock OpenCV 4.6 fails on them as on the real exports:
+// opset 12 imports but cannot run the broadcast Mul; opset 17 does not import (Split sizes as an
+// input, then the DFL Reshape); the decoded head does not import before its Split is rewritten.
+TEST(FakeModels, FailOnStockOpenCv46AsTheRealExportsDo) {
+  if (CV_VERSION_MAJOR != 4 || CV_VERSION_MINOR != 6) {
+    GTEST_SKIP() << "OpenCV " << CV_VERSION << " is not 4.6: its failures may differ";
+  }
+  auto runs_whole = [](const std::vector<uint8_t>& bytes, int size) {
+    try {
+      cv::dnn::Net net =
+          cv::dnn::readNetFromONNX(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+      const int dims[] = {1, 3, size, size};
+      net.setInput(cv::Mat(4, dims, CV_32F, cv::Scalar(0.5)));
+      net.forward();
+      return true;
+    } catch (const cv::Exception&) {
+      return false;
+    }
+  };
+  FakeYoloSpec spec;
+  EXPECT_FALSE(runs_whole(fake_yolo_detect(spec), spec.size));
+  spec.opset = 17;
+  EXPECT_FALSE(runs_whole(fake_yolo_detect(spec), spec.size));
+  EXPECT_FALSE(runs_whole(fake_decoded_head(32), 32));
 }
 
 TEST(NamesLiteral, ParsesUltralyticsDicts) {
