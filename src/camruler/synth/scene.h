@@ -62,7 +62,9 @@ struct SheetPlacement {
   cv::Point2d corner_in_world{0, 0};
   double yaw_rad = 0;  // angle of the sheet's x axis from the world x axis
   SheetPattern pattern = SheetPattern::kPlainPaper;
-  int board_cols = 9, board_rows = 7;  // checkerboard squares when pattern is kCheckerboard
+  // Checkerboard squares when pattern is kCheckerboard: centred on the sheet, square (i, j)
+  // (i along the sheet's x) black when i + j is even, white paper around.
+  int board_cols = 9, board_rows = 7;
   double square_mm = 25;
   cv::Vec3d paper_bgr{235, 238, 240};  // 0..255 albedo
 
@@ -128,7 +130,7 @@ struct ObjectTruth {
   std::string kind;
   ShapeMetrics metrics;         // footprint metrics in the sheet frame (mm)
   double height_mm = 0;         // 0 for flat objects
-  cv::Point2d center_in_image;  // projection of the footprint centroid (px)
+  cv::Point2d center_in_image;  // projection of the footprint centroid at z = 0 (px)
   cv::Point2d center_in_sheet;  // footprint centroid in the sheet frame (mm)
   bool overhangs_sheet = false;
   bool fully_visible = true;  // whole object inside the image (occlusion is not considered)
@@ -136,7 +138,9 @@ struct ObjectTruth {
 };
 
 struct SceneTruth {
-  std::vector<std::array<cv::Point2d, 4>> sheet_corners_in_image;  // per sheet, corners 0..3 (px)
+  // Per sheet, corners 0..3 in distorted pixels. A disc has no corners: its rim points on the
+  // sheet frame's +x, +y, -x, -y axes stand in.
+  std::vector<std::array<cv::Point2d, 4>> sheet_corners_in_image;
   std::vector<ObjectTruth> objects;
   double tilt_deg = 0;  // camera axis from straight down
   std::string lighting;
