@@ -83,8 +83,8 @@ RunFn setup_serve(CLI::App& sub) {
     server::ServerHandlers handlers;
     handlers.measure = server::make_measure_handler({.detector = detector.get()});
     handlers.locate_unavailable =
-        "Work-plane localization over HTTP is not available yet; use `camruler calibrate` and "
-        "`camruler eval locate` on the command line.";
+        "Locating objects on a calibrated work plane is not available in the web API yet; use "
+        "the camruler command line for it.";
 
     // Ctrl-C and SIGTERM are taken by a thread that waits for them (sigwait), so that stopping
     // the server happens in ordinary code, not in a signal handler. They are blocked before any
