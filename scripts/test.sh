@@ -3,4 +3,5 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh build
+scripts/web-test-setup.sh
 cd build && ctest --output-on-failure -j "$(nproc)"
