@@ -137,6 +137,7 @@ int run_eval_locate(const EvalLocateArgs& a) {
     locate_ms += report.timings.total_ms;
     if (!a.dump.empty()) {
       cv::imwrite(a.dump + "/scene_" + std::to_string(i) + ".png", scene.bgr);
+      cv::imwrite(a.dump + "/empty_" + std::to_string(i) + ".png", empty.bgr);
       const cv::Mat annotated = io::annotate_locate(scene.bgr, c, report);
       cv::imwrite(a.dump + "/annotated_" + std::to_string(i) + ".png", annotated);
       for (const auto& ob : report.objects) {
