@@ -43,9 +43,9 @@ std::vector<track::MotBox> to_boxes(const std::vector<io::MotRecord>& records, b
 
 void print_report(const std::string& label, const track::MotReport& r) {
   std::printf(
-      "%-26s MOTA %6.3f  IDF1 %6.3f  IDSW %4d  Frag %4d  MT %3d  PT %3d  ML %3d  FP %5d  FN %5d"
-      "  Prec %5.3f  Rec %5.3f  MOTP %5.3f\n",
-      label.c_str(), r.mota, r.idf1, r.id_switches, r.fragmentations, r.mostly_tracked,
+      "%-26s MOTA %6.3f  IDF1 %6.3f  HOTA %5.3f  IDSW %4d  Frag %4d  MT %3d  PT %3d  ML %3d"
+      "  FP %5d  FN %5d  Prec %5.3f  Rec %5.3f  MOTP %5.3f\n",
+      label.c_str(), r.mota, r.idf1, r.hota, r.id_switches, r.fragmentations, r.mostly_tracked,
       r.partially_tracked, r.mostly_lost, r.false_positives, r.false_negatives, r.precision,
       r.recall, r.motp);
 }
@@ -95,8 +95,10 @@ int run_files(const EvalTrackArgs& a) {
   std::printf("frames %d  ground-truth boxes %d (%d ids)  predicted boxes %d (%d ids)\n", r.frames,
               r.ground_truth_boxes, r.ground_truth_ids, r.predicted_boxes, r.predicted_ids);
   print_report("result", r);
-  std::printf("IDP %.3f  IDR %.3f  IDTP %d  IDFP %d  IDFN %d  TP %d\n", r.idp, r.idr, r.idtp,
-              r.idfp, r.idfn, r.true_positives);
+  std::printf(
+      "IDP %.3f  IDR %.3f  IDTP %d  IDFP %d  IDFN %d  TP %d  DetA %.3f  AssA %.3f  "
+      "LocA %.3f\n",
+      r.idp, r.idr, r.idtp, r.idfp, r.idfn, r.true_positives, r.deta, r.assa, r.loca);
   return kExitOk;
 }
 
@@ -119,9 +121,17 @@ void accumulate(track::MotReport& total, const track::MotReport& r) {
   total.idfp += r.idfp;
   total.idfn += r.idfn;
   total.motp += r.motp * r.true_positives;  // weighted; normalised in finish()
+  total.hota += r.hota;                     // HOTA: mean over sequences
+  total.deta += r.deta;
+  total.assa += r.assa;
+  total.loca += r.loca;
 }
 
-void finish(track::MotReport& t) {
+void finish(track::MotReport& t, int sequences) {
+  t.hota /= sequences;
+  t.deta /= sequences;
+  t.assa /= sequences;
+  t.loca /= sequences;
   const double gt = std::max(1, t.ground_truth_boxes), pr = std::max(1, t.predicted_boxes);
   t.mota = 1.0 - (t.false_negatives + t.false_positives + t.id_switches) / gt;
   t.motp = t.true_positives > 0 ? t.motp / t.true_positives : 0;
@@ -191,16 +201,16 @@ int run_synthetic(const EvalTrackArgs& a) {
         accumulate(totals[n][t], run.report);
         update_ms[n][t] += run.update_ms_per_frame / a.sequences;
         if (frames) render_ms += run.render_ms_per_frame / (2 * a.sequences);
-        std::printf("  seq %d %-5s %-9s MOTA %6.3f  IDF1 %6.3f  IDSW %3d\n", s + 1, noise_names[n],
-                    track::tracker_type_name(configs[t].tracker_type), run.report.mota,
-                    run.report.idf1, run.report.id_switches);
+        std::printf("  seq %d %-5s %-9s MOTA %6.3f  IDF1 %6.3f  HOTA %5.3f  IDSW %3d\n", s + 1,
+                    noise_names[n], track::tracker_type_name(configs[t].tracker_type),
+                    run.report.mota, run.report.idf1, run.report.hota, run.report.id_switches);
       }
     }
   }
   std::printf("\nAll sequences:\n");
   for (int n = 0; n < 2; ++n)
     for (int t = 0; t < 2; ++t) {
-      finish(totals[n][t]);
+      finish(totals[n][t], a.sequences);
       print_report(std::string(track::tracker_type_name(configs[t].tracker_type)) + " / " +
                        noise_names[n] + " detections",
                    totals[n][t]);

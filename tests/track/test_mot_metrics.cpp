@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace camruler::track {
 namespace {
 
@@ -70,6 +72,40 @@ TEST(MotMetrics, KeepsPreviousCorrespondenceWhenStillValid) {
   const MotReport r = evaluate_mot(gt, pred);
   EXPECT_EQ(r.id_switches, 0);
   EXPECT_EQ(r.false_positives, 1);
+}
+
+}  // namespace
+}  // namespace camruler::track
+
+namespace camruler::track {
+namespace {
+
+// HOTA figures worked out by hand from TrackEval's definitions.
+TEST(MotMetrics, HotaOfPerfectSwappedAndShiftedTracking) {
+  std::vector<MotBox> gt, perfect, swapped, shifted;
+  for (int f = 1; f <= 10; ++f) {
+    gt.push_back(box(f, 1, 0));
+    gt.push_back(box(f, 2, 50));
+    perfect.push_back(box(f, 7, 0));
+    perfect.push_back(box(f, 8, 50));
+    swapped.push_back(box(f, f > 5 ? 8 : 7, 0));
+    swapped.push_back(box(f, f > 5 ? 7 : 8, 50));
+    // IoU 0.62 (height 6.2 of 10): matched for alpha 0.05 ... 0.60, 12 of the 19 alphas.
+    shifted.push_back({f, 7, {0, 0, 10, 6.2}});
+    shifted.push_back({f, 8, {50, 0, 10, 6.2}});
+  }
+  const MotReport p = evaluate_mot(gt, perfect);
+  EXPECT_NEAR(p.hota, 1.0, 1e-12);
+  EXPECT_NEAR(p.loca, 1.0, 1e-12);
+  // Every pair of identities shares 5 of 10 frames: A = 5 / (10 + 10 - 5) = 1/3 for each match.
+  const MotReport s = evaluate_mot(gt, swapped);
+  EXPECT_NEAR(s.deta, 1.0, 1e-12);
+  EXPECT_NEAR(s.assa, 1.0 / 3, 1e-12);
+  EXPECT_NEAR(s.hota, std::sqrt(1.0 / 3), 1e-12);
+  const MotReport h = evaluate_mot(gt, shifted);
+  EXPECT_NEAR(h.hota, 12.0 / 19, 1e-12);
+  EXPECT_NEAR(h.deta, 12.0 / 19, 1e-12);
+  EXPECT_NEAR(h.loca, (12 * 0.62 + 7 * 1.0) / 19, 1e-9);  // TrackEval: LocA 1 where TP = 0
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 #include "camruler/track/linear_assignment.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -18,6 +20,114 @@ struct GtHistory {
   bool was_tracked = false;  // matched in its previous ground-truth frame
   bool ever_tracked = false;
 };
+
+using FrameBoxes = std::map<int, std::vector<const MotBox*>>;
+
+// TrackEval's HOTA, step by step (trackeval/metrics/hota.py, eval_sequence).
+void compute_hota(const FrameBoxes& gt_by_frame, const FrameBoxes& pred_by_frame,
+                  const std::set<int>& frames, const std::map<int, int>& gi,
+                  const std::map<int, int>& pi, MotReport& r) {
+  constexpr int kAlphas = 19;
+  const int G = int(gi.size()), P = int(pi.size());
+  if (G == 0 || P == 0) {
+    r.hota = r.deta = r.assa = 0;
+    r.loca = 1;
+    return;
+  }
+  const double eps = std::numeric_limits<double>::epsilon();
+  static const std::vector<const MotBox*> kNone;
+  auto boxes = [](const FrameBoxes& m, int f) -> const std::vector<const MotBox*>& {
+    const auto it = m.find(f);
+    return it == m.end() ? kNone : it->second;
+  };
+  auto similarity = [](const std::vector<const MotBox*>& g, const std::vector<const MotBox*>& p) {
+    CostMatrix s(int(g.size()), int(p.size()), 0.0);
+    for (size_t i = 0; i < g.size(); ++i)
+      for (size_t j = 0; j < p.size(); ++j)
+        s(int(i), int(j)) = box_iou(g[i]->box_in_image, p[j]->box_in_image);
+    return s;
+  };
+  // Global alignment: how much each pair of identities overlaps over the whole sequence.
+  std::vector<double> potential(size_t(G) * P, 0.0), gt_count(G, 0.0), pred_count(P, 0.0);
+  for (int f : frames) {
+    const auto& g = boxes(gt_by_frame, f);
+    const auto& p = boxes(pred_by_frame, f);
+    for (const MotBox* b : g) ++gt_count[gi.at(b->id)];
+    for (const MotBox* b : p) ++pred_count[pi.at(b->id)];
+    if (g.empty() || p.empty()) continue;
+    const CostMatrix s = similarity(g, p);
+    std::vector<double> row_sum(g.size(), 0.0), col_sum(p.size(), 0.0);
+    for (size_t i = 0; i < g.size(); ++i)
+      for (size_t j = 0; j < p.size(); ++j) {
+        row_sum[i] += s(int(i), int(j));
+        col_sum[j] += s(int(i), int(j));
+      }
+    for (size_t i = 0; i < g.size(); ++i)
+      for (size_t j = 0; j < p.size(); ++j) {
+        const double denom = row_sum[i] + col_sum[j] - s(int(i), int(j));
+        if (denom > eps)
+          potential[size_t(gi.at(g[i]->id)) * P + pi.at(p[j]->id)] += s(int(i), int(j)) / denom;
+      }
+  }
+  std::vector<double> alignment(size_t(G) * P, 0.0);
+  for (int a = 0; a < G; ++a)
+    for (int b = 0; b < P; ++b) {
+      const double m = potential[size_t(a) * P + b];
+      alignment[size_t(a) * P + b] = m / (gt_count[a] + pred_count[b] - m);
+    }
+  std::vector<std::vector<double>> matches(kAlphas, std::vector<double>(size_t(G) * P, 0.0));
+  std::vector<double> tp(kAlphas, 0), fn(kAlphas, 0), fp(kAlphas, 0), loc(kAlphas, 0);
+  for (int f : frames) {
+    const auto& g = boxes(gt_by_frame, f);
+    const auto& p = boxes(pred_by_frame, f);
+    if (g.empty() || p.empty()) {
+      for (int k = 0; k < kAlphas; ++k) {
+        fn[k] += double(g.size());
+        fp[k] += double(p.size());
+      }
+      continue;
+    }
+    const CostMatrix s = similarity(g, p);
+    CostMatrix neg_score(s.rows, s.cols, 0.0);
+    for (int i = 0; i < s.rows; ++i)
+      for (int j = 0; j < s.cols; ++j)
+        neg_score(i, j) = -alignment[size_t(gi.at(g[i]->id)) * P + pi.at(p[j]->id)] * s(i, j);
+    const std::vector<int> col_of_row = solve_assignment(neg_score);
+    for (int k = 0; k < kAlphas; ++k) {
+      const double alpha = 0.05 * (k + 1);
+      int n = 0;
+      for (int i = 0; i < s.rows; ++i) {
+        const int j = col_of_row[i];
+        if (j < 0 || s(i, j) < alpha - eps) continue;
+        ++n;
+        loc[k] += s(i, j);
+        matches[k][size_t(gi.at(g[i]->id)) * P + pi.at(p[j]->id)] += 1;
+      }
+      tp[k] += n;
+      fn[k] += double(g.size()) - n;
+      fp[k] += double(p.size()) - n;
+    }
+  }
+  double hota = 0, deta = 0, assa = 0, loca = 0;
+  for (int k = 0; k < kAlphas; ++k) {
+    double ass = 0;
+    for (int a = 0; a < G; ++a)
+      for (int b = 0; b < P; ++b) {
+        const double m = matches[k][size_t(a) * P + b];
+        if (m > 0) ass += m * m / std::max(1.0, gt_count[a] + pred_count[b] - m);
+      }
+    const double ass_a = ass / std::max(1.0, tp[k]);
+    const double det_a = tp[k] / std::max(1.0, tp[k] + fn[k] + fp[k]);
+    hota += std::sqrt(det_a * ass_a);
+    deta += det_a;
+    assa += ass_a;
+    loca += std::max(1e-10, loc[k]) / std::max(1e-10, tp[k]);
+  }
+  r.hota = hota / kAlphas;
+  r.deta = deta / kAlphas;
+  r.assa = assa / kAlphas;
+  r.loca = loca / kAlphas;
+}
 
 }  // namespace
 
@@ -149,6 +259,7 @@ MotReport evaluate_mot(const std::vector<MotBox>& gt, const std::vector<MotBox>&
     r.idf1 = 2.0 * r.idtp / (r.ground_truth_boxes + r.predicted_boxes);
   if (r.predicted_boxes > 0) r.idp = double(r.idtp) / r.predicted_boxes;
   if (r.ground_truth_boxes > 0) r.idr = double(r.idtp) / r.ground_truth_boxes;
+  compute_hota(gt_by_frame, pred_by_frame, frames, gi, pi, r);
   return r;
 }
 

@@ -3,7 +3,10 @@
 // Ristani et al. 2016 (IDF1), matching py-motmetrics' conventions: a prediction matches a ground
 // truth box when IoU >= iou_threshold; per frame, correspondences of the previous frame are kept
 // while still valid, the rest is a minimum-cost (1 - IoU) assignment.
-// HOTA is not computed.
+// HOTA follows Luiten et al. 2021 as implemented by TrackEval (trackeval/metrics/hota.py): for
+// each alpha in 0.05, 0.10, ..., 0.95, per-frame matches maximize IoU times the global alignment
+// score of the two identities, pairs below alpha are dropped, and HOTA(alpha) =
+// sqrt(DetA * AssA); the reported HOTA, DetA, AssA and LocA are the means over the 19 alphas.
 //
 //   MotReport r = evaluate_mot(ground_truth, predictions);
 //   // r.mota, r.idf1, r.id_switches ...
@@ -40,6 +43,7 @@ struct MotReport {
   double precision = 0, recall = 0;
   int idtp = 0, idfp = 0, idfn = 0;
   double idf1 = 0, idp = 0, idr = 0;
+  double hota = 0, deta = 0, assa = 0, loca = 0;
 };
 
 MotReport evaluate_mot(const std::vector<MotBox>& ground_truth,
