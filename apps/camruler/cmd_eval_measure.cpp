@@ -33,7 +33,9 @@ struct EvalArgs {
   std::string size = "1600x1200";
   int jobs = 2;
   std::string lighting = "random";
+  bool verbose = false;
 };
+bool g_verbose = false;
 
 // Accumulates absolute and percent errors.
 struct Stat {
@@ -49,15 +51,15 @@ struct Stat {
 };
 
 struct Tally {
-  std::map<std::string, Stat> by_kind[2];      // method -> kind -> errors
+  std::map<std::string, Stat> by_kind[2];  // method -> kind -> errors
   std::map<std::string, Stat> by_lighting[2];
   std::map<std::string, std::pair<int, int>> sheet_found;  // lighting -> found, total
-  Stat tilt_low[2], tilt_high[2];              // flat objects: tilt <= 10, 10 < tilt <= 50
+  Stat tilt_low[2], tilt_high[2];  // flat objects: tilt <= 10, 10 < tilt <= 50
   int objects = 0, objects_found = 0;
   std::mutex mutex;
 };
 
-const char* kMethods[2] = {"plane", "bbox"};
+const char* kMethodNames[2] = {"plane", "bbox"};
 
 void evaluate_scene(const cv::Mat& bgr, const synth::SceneTruth& truth, Tally& tally) {
   for (int m = 0; m < 2; ++m) {
@@ -84,6 +86,12 @@ void evaluate_scene(const cv::Mat& bgr, const synth::SceneTruth& truth, Tally& t
       const double px_per_mm = 1.0 / std::max(report.mm_per_px_at_center, 1e-9);
       if (!best || best_d > 0.33 * t.metrics.width_mm * px_per_mm + 3) continue;
       if (m == 0) ++tally.objects_found;
+      if (g_verbose)
+        std::printf(
+            "%s tilt %5.1f %-10s %-9s length %8.3f (true %8.3f)  width %8.3f (true %8.3f)\n",
+            kMethodNames[m], truth.tilt_deg, truth.lighting.c_str(), t.kind.c_str(),
+            best->metrics.length_mm, t.metrics.length_mm, best->metrics.width_mm,
+            t.metrics.width_mm);
       for (auto [measured, true_v] : {std::pair{best->metrics.length_mm, t.metrics.length_mm},
                                       std::pair{best->metrics.width_mm, t.metrics.width_mm}}) {
         tally.by_kind[m][t.kind].add(measured, true_v);
@@ -95,13 +103,16 @@ void evaluate_scene(const cv::Mat& bgr, const synth::SceneTruth& truth, Tally& t
 }
 
 void print_report(const Tally& t, int scenes) {
-  std::printf("\ncamruler eval measure: %d scenes, %d flat objects on the sheet, %d matched (plane)\n",
-              scenes, t.objects, t.objects_found);
+  std::printf(
+      "\ncamruler eval measure: %d scenes, %d flat objects on the sheet, %d matched (plane)\n",
+      scenes, t.objects, t.objects_found);
   std::printf("\nLength and width error per object type (flat objects)\n");
-  std::printf("  %-12s %6s | %10s %8s | %10s %8s\n", "type", "n", "plane MAE", "plane %", "bbox MAE", "bbox %");
+  std::printf("  %-12s %6s | %10s %8s | %10s %8s\n", "type", "n", "plane MAE", "plane %",
+              "bbox MAE", "bbox %");
   for (const auto& [kind, s] : t.by_kind[0]) {
     const Stat& b = t.by_kind[1].count(kind) ? t.by_kind[1].at(kind) : Stat{};
-    std::printf("  %-12s %6d | %7.3f mm %7.2f%% | %7.3f mm %7.2f%%\n", kind.c_str(), s.n, s.mae(), s.mape(), b.mae(), b.mape());
+    std::printf("  %-12s %6d | %7.3f mm %7.2f%% | %7.3f mm %7.2f%%\n", kind.c_str(), s.n, s.mae(),
+                s.mape(), b.mae(), b.mape());
   }
   std::printf("\nPer lighting condition\n");
   std::printf("  %-12s %14s | %10s | %10s\n", "lighting", "sheet found", "plane MAE", "bbox MAE");
@@ -111,35 +122,41 @@ void print_report(const Tally& t, int scenes) {
     total += f.second;
     const Stat p = t.by_lighting[0].count(light) ? t.by_lighting[0].at(light) : Stat{};
     const Stat b = t.by_lighting[1].count(light) ? t.by_lighting[1].at(light) : Stat{};
-    std::printf("  %-12s %4d/%-4d %5.1f%% | %7.3f mm | %7.3f mm\n", light.c_str(), f.first, f.second,
-                100.0 * f.first / std::max(1, f.second), p.mae(), b.mae());
+    std::printf("  %-12s %4d/%-4d %5.1f%% | %7.3f mm | %7.3f mm\n", light.c_str(), f.first,
+                f.second, 100.0 * f.first / std::max(1, f.second), p.mae(), b.mae());
   }
-  std::printf("  %-12s %4d/%-4d %5.1f%%\n", "all", found, total, 100.0 * found / std::max(1, total));
+  std::printf("  %-12s %4d/%-4d %5.1f%%\n", "all", found, total,
+              100.0 * found / std::max(1, total));
   std::printf("\nFlat objects by camera tilt (MAE of length and width)\n");
   std::printf("  %-14s | %10s (n) | %10s (n)\n", "tilt", "plane", "bbox");
-  std::printf("  %-14s | %7.3f mm (%d) | %7.3f mm (%d)\n", "0-10 deg", t.tilt_low[0].mae(), t.tilt_low[0].n,
-              t.tilt_low[1].mae(), t.tilt_low[1].n);
-  std::printf("  %-14s | %7.3f mm (%d) | %7.3f mm (%d)\n", "10-50 deg", t.tilt_high[0].mae(), t.tilt_high[0].n,
-              t.tilt_high[1].mae(), t.tilt_high[1].n);
+  std::printf("  %-14s | %7.3f mm (%d) | %7.3f mm (%d)\n", "0-10 deg", t.tilt_low[0].mae(),
+              t.tilt_low[0].n, t.tilt_low[1].mae(), t.tilt_low[1].n);
+  std::printf("  %-14s | %7.3f mm (%d) | %7.3f mm (%d)\n", "10-50 deg", t.tilt_high[0].mae(),
+              t.tilt_high[0].n, t.tilt_high[1].mae(), t.tilt_high[1].n);
 }
 
 RunFn setup_eval_measure(CLI::App& sub) {
   auto args = std::make_shared<EvalArgs>();
-  sub.add_option("dir", args->dir, "Folder of scene_NNNN.jpg + scene_NNNN.truth.json (from camruler synth)");
+  sub.add_option("dir", args->dir,
+                 "Folder of scene_NNNN.jpg + scene_NNNN.truth.json (from camruler synth)");
   sub.add_option("--generate", args->generate, "Instead of a folder: generate N scenes in memory");
   sub.add_option("--seed", args->seed, "First seed for --generate (default 1000)");
-  sub.add_option("--tilt-min", args->tilt_min, "Generated camera tilt range, degrees (default 0..50)");
+  sub.add_option("--tilt-min", args->tilt_min,
+                 "Generated camera tilt range, degrees (default 0..50)");
   sub.add_option("--tilt-max", args->tilt_max);
   sub.add_option("--size", args->size, "Generated image size WxH (default 1600x1200)");
-  sub.add_option("--lighting", args->lighting, "controlled, daylight, dim, flash, mixed or random (default)");
+  sub.add_option("--lighting", args->lighting,
+                 "controlled, daylight, dim, flash, mixed or random (default)");
   sub.add_option("--jobs,-j", args->jobs, "Scenes evaluated in parallel (default 2)");
+  sub.add_flag("--verbose,-v", args->verbose, "Print every matched object");
   return [args]() -> int {
     if (args->dir.empty() == (args->generate <= 0)) {
       std::cerr << "camruler eval measure: give either a folder of scenes or --generate N.\n";
       return kExitUsage;
     }
     int w = 0, h = 0;
-    if (std::sscanf(args->size.c_str(), "%dx%d", &w, &h) != 2 || w < 64 || h < 64 || w > 12000 || h > 12000) {
+    if (std::sscanf(args->size.c_str(), "%dx%d", &w, &h) != 2 || w < 64 || h < 64 || w > 12000 ||
+        h > 12000) {
       std::cerr << "camruler eval measure: --size must be WxH, e.g. 1600x1200.\n";
       return kExitUsage;
     }
@@ -155,15 +172,18 @@ RunFn setup_eval_measure(CLI::App& sub) {
     if (!args->dir.empty()) {
       std::error_code ec;
       for (const auto& e : std::filesystem::directory_iterator(args->dir, ec))
-        if (e.path().extension() == ".jpg" && e.path().string().find(".annotated") == std::string::npos)
+        if (e.path().extension() == ".jpg" &&
+            e.path().string().find(".annotated") == std::string::npos)
           images.push_back(e.path().string());
       if (ec || images.empty()) {
-        std::cerr << "camruler eval measure: no scene_*.jpg files in '" << args->dir << "'; make some with camruler synth.\n";
+        std::cerr << "camruler eval measure: no scene_*.jpg files in '" << args->dir
+                  << "'; make some with camruler synth.\n";
         return kExitInput;
       }
       std::sort(images.begin(), images.end());
     }
     const int n = args->dir.empty() ? args->generate : int(images.size());
+    g_verbose = args->verbose;
     Tally tally;
     std::atomic<int> next{0}, failed{0};
     cv::setNumThreads(1);
@@ -188,7 +208,8 @@ RunFn setup_eval_measure(CLI::App& sub) {
           nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
           auto t = j.is_discarded() ? std::nullopt : io::scene_truth_from_json(j);
           if (!std::holds_alternative<cv::Mat>(loaded) || !t) {
-            std::cerr << "camruler eval measure: skipping " << images[i] << " (image or truth unreadable).\n";
+            std::cerr << "camruler eval measure: skipping " << images[i]
+                      << " (image or truth unreadable).\n";
             ++failed;
             continue;
           }
@@ -208,7 +229,8 @@ RunFn setup_eval_measure(CLI::App& sub) {
 }
 
 const bool registered = register_command(
-    {"eval measure", "Accuracy of camruler measure on generated scenes (both methods)", &setup_eval_measure});
+    {"eval measure", "Accuracy of camruler measure on generated scenes (both methods)",
+     &setup_eval_measure});
 
 }  // namespace
 }  // namespace camruler::app

@@ -10,6 +10,7 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include <unistd.h>
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
@@ -18,7 +19,6 @@
 #include <memory>
 #include <mutex>
 #include <thread>
-#include <unistd.h>
 
 namespace camruler::app {
 namespace {
@@ -39,15 +39,19 @@ struct Outcome {
   int exit_code = kExitOk;
   std::string error;  // one sentence for stderr
   measure::MeasureReport report;
-  cv::Mat image;      // kept only when an annotated image is asked for
+  cv::Mat image;  // kept only when an annotated image is asked for
 };
 
 int exit_code_for(measure::MeasureFailure f) {
   switch (f) {
-    case measure::MeasureFailure::kNone: return kExitOk;
-    case measure::MeasureFailure::kMultipleReferences: return kExitAmbiguous;
-    case measure::MeasureFailure::kInvalidOptions: return kExitInput;
-    default: return kExitNoReference;
+    case measure::MeasureFailure::kNone:
+      return kExitOk;
+    case measure::MeasureFailure::kMultipleReferences:
+      return kExitAmbiguous;
+    case measure::MeasureFailure::kInvalidOptions:
+      return kExitInput;
+    default:
+      return kExitNoReference;
   }
 }
 
@@ -92,20 +96,24 @@ void print_table(const std::string& name, const measure::MeasureReport& r, Lengt
 
 RunFn setup_measure(CLI::App& sub) {
   auto args = std::make_shared<MeasureArgs>();
-  sub.add_option("images", args->images, "Photos (JPEG, PNG, ...) with the reference in view")->required();
+  sub.add_option("images", args->images, "Photos (JPEG, PNG, ...) with the reference in view")
+      ->required();
   sub.add_option("--reference,-r", args->reference,
                  "a4 (default), a3, a5, letter, legal, card, WxH in mm, or disc:DIAMETER_MM");
   sub.add_option("--units,-u", args->units, "mm (default), cm or in");
-  sub.add_option("--method", args->method, "plane (perspective-correct, default) or bbox (the A4 paper's)");
+  sub.add_option("--method", args->method,
+                 "plane (perspective-correct, default) or bbox (the A4 paper's)");
   sub.add_option("--json", args->json_path, "Write results as JSON (schema camruler.measure/1)");
   sub.add_option("--csv", args->csv_path, "Write one CSV row per object");
   sub.add_option("--annotate", args->annotate_path, "Write the photo with outlines and dimensions");
   sub.add_option("--svg", args->svg_path, "Write object outlines at true scale (mm)");
   sub.add_option("--jobs,-j", args->jobs, "Images measured in parallel (default 1)");
-  sub.add_option("--min-confidence", args->min_confidence, "Reference confidence gate, 0..1 (default 0.60)");
+  sub.add_option("--min-confidence", args->min_confidence,
+                 "Reference confidence gate, 0..1 (default 0.60)");
   sub.add_option("--object-height", args->object_height_mm,
                  "Height of the objects in mm: corrects their footprint for perspective");
-  sub.add_option("--focal-px", args->focal_px, "Focal length in pixels, if known (for --object-height)");
+  sub.add_option("--focal-px", args->focal_px,
+                 "Focal length in pixels, if known (for --object-height)");
   return [args]() -> int {
     std::string error;
     auto ref = parse_reference_spec(args->reference, &error);
@@ -119,7 +127,8 @@ RunFn setup_measure(CLI::App& sub) {
       return kExitUsage;
     }
     if (args->method != "plane" && args->method != "bbox") {
-      std::cerr << "camruler measure: unknown method '" << args->method << "': use plane or bbox.\n";
+      std::cerr << "camruler measure: unknown method '" << args->method
+                << "': use plane or bbox.\n";
       return kExitUsage;
     }
     if (!(args->min_confidence >= 0 && args->min_confidence <= 1)) {
@@ -131,16 +140,19 @@ RunFn setup_measure(CLI::App& sub) {
       return kExitUsage;
     }
     if (args->object_height_mm < 0 || args->object_height_mm > 2000 || args->focal_px < 0) {
-      std::cerr << "camruler measure: --object-height must be 0..2000 mm and --focal-px positive.\n";
+      std::cerr
+          << "camruler measure: --object-height must be 0..2000 mm and --focal-px positive.\n";
       return kExitUsage;
     }
     if (ref->is_disc()) {
-      std::cerr << "camruler measure: disc references are not supported yet; use a sheet (a4, letter, card, WxH).\n";
+      std::cerr << "camruler measure: disc references are not supported yet; use a sheet (a4, "
+                   "letter, card, WxH).\n";
       return kExitUsage;
     }
     measure::MeasureOptions options;
     options.reference = *ref;
-    options.method = args->method == "bbox" ? measure::MeasureMethod::kBbox : measure::MeasureMethod::kPlane;
+    options.method =
+        args->method == "bbox" ? measure::MeasureMethod::kBbox : measure::MeasureMethod::kPlane;
     options.min_confidence = args->min_confidence;
     if (args->object_height_mm > 0) options.object_height_mm = args->object_height_mm;
     if (args->focal_px > 0) options.focal_px = args->focal_px;
@@ -193,7 +205,8 @@ RunFn setup_measure(CLI::App& sub) {
         last_code = out.exit_code;
         std::cerr << "camruler measure: " << out.error << ".\n";
         if (out.report.image_size.area() == 0) {
-          all.push_back({{"schema", io::kMeasureSchema}, {"image", {{"name", name}}},
+          all.push_back({{"schema", io::kMeasureSchema},
+                         {"image", {{"name", name}}},
                          {"error", {{"code", "unreadable_input"}, {"message", out.error}}}});
           continue;
         }
@@ -208,7 +221,8 @@ RunFn setup_measure(CLI::App& sub) {
         const std::string ann = per_image_path(args->annotate_path, name, n);
         if (!ann.empty()) {
           try {
-            if (!cv::imwrite(ann, io::annotate_measurements(out.image, out.report, *unit))) output_failed = true;
+            if (!cv::imwrite(ann, io::annotate_measurements(out.image, out.report, *unit)))
+              output_failed = true;
           } catch (const cv::Exception&) {
             output_failed = true;
           }
@@ -216,12 +230,14 @@ RunFn setup_measure(CLI::App& sub) {
       }
     }
     if (!args->json_path.empty()) {
-      const nlohmann::json doc = n == 1 ? all[0] : nlohmann::json{{"schema", io::kMeasureSchema}, {"results", all}};
+      const nlohmann::json doc =
+          n == 1 ? all[0] : nlohmann::json{{"schema", io::kMeasureSchema}, {"results", all}};
       if (!write_text(args->json_path, doc.dump(2) + "\n")) output_failed = true;
     }
     if (!args->csv_path.empty() && !write_text(args->csv_path, csv)) output_failed = true;
     if (output_failed) {
-      std::cerr << "camruler measure: could not write an output file; check that its folder exists and is writable.\n";
+      std::cerr << "camruler measure: could not write an output file; check that its folder exists "
+                   "and is writable.\n";
       return kExitOutput;
     }
     if (failures == 0) return kExitOk;
@@ -232,7 +248,8 @@ RunFn setup_measure(CLI::App& sub) {
 }
 
 const bool registered = register_command(
-    {"measure", "Measure objects in photos with a reference sheet (A4, Letter, card, WxH)", &setup_measure});
+    {"measure", "Measure objects in photos with a reference sheet (A4, Letter, card, WxH)",
+     &setup_measure});
 
 }  // namespace
 }  // namespace camruler::app

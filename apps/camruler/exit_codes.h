@@ -5,14 +5,15 @@ namespace camruler::app {
 
 enum ExitCode : int {
   kExitOk = 0,
-  kExitPartial = 1,       // a batch ran, but at least one input failed (each failure on stderr)
-  kExitUsage = 2,         // bad option or option value
-  kExitInput = 3,         // unreadable, empty, truncated, non-image or oversized input file
-  kExitNoReference = 4,   // no reference (sheet, card, disc, board) found, or below the confidence gate
-  kExitAmbiguous = 5,     // more than one reference found
-  kExitModel = 6,         // model file missing, unreadable or unsupported
-  kExitOutput = 7,        // an output file could not be written
-  kExitInternal = 70,     // a bug: please report it
+  kExitPartial = 1,  // a batch ran, but at least one input failed (each failure on stderr)
+  kExitUsage = 2,    // bad option or option value
+  kExitInput = 3,    // unreadable, empty, truncated, non-image or oversized input file
+  kExitNoReference =
+      4,  // no reference (sheet, card, disc, board) found, or below the confidence gate
+  kExitAmbiguous = 5,  // more than one reference found
+  kExitModel = 6,      // model file missing, unreadable or unsupported
+  kExitOutput = 7,     // an output file could not be written
+  kExitInternal = 70,  // a bug: please report it
 };
 
 }  // namespace camruler::app

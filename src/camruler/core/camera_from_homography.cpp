@@ -39,7 +39,8 @@ double axis_scale_ratio(const cv::Matx33d& image_from_plane, const cv::Matx33d& 
 std::optional<PlanePose> pose_from_homography(const cv::Matx33d& image_from_plane,
                                               const cv::Matx33d& K) {
   cv::Matx33d M = K.inv() * image_from_plane;
-  cv::Vec3d m1(M(0, 0), M(1, 0), M(2, 0)), m2(M(0, 1), M(1, 1), M(2, 1)), m3(M(0, 2), M(1, 2), M(2, 2));
+  cv::Vec3d m1(M(0, 0), M(1, 0), M(2, 0)), m2(M(0, 1), M(1, 1), M(2, 1)),
+      m3(M(0, 2), M(1, 2), M(2, 2));
   const double scale = 2.0 / (cv::norm(m1) + cv::norm(m2));
   if (!std::isfinite(scale) || scale <= 0) return std::nullopt;
   double s = scale;

@@ -22,8 +22,8 @@ std::optional<double> focal_from_homography(const cv::Matx33d& image_from_plane,
 double axis_scale_ratio(const cv::Matx33d& image_from_plane, const cv::Matx33d& intrinsics);
 
 struct PlanePose {
-  cv::Matx33d rotation_cam_from_plane;  // columns r1 r2 r3, r3 = r1 x r2
-  cv::Vec3d translation_cam_from_plane; // plane origin in the camera frame (mm)
+  cv::Matx33d rotation_cam_from_plane;   // columns r1 r2 r3, r3 = r1 x r2
+  cv::Vec3d translation_cam_from_plane;  // plane origin in the camera frame (mm)
 };
 
 // Pose of the plane in the camera frame (plane in front of the camera). nullopt if degenerate.

@@ -24,7 +24,7 @@ struct LineFit {
   Line2d line;
   std::vector<char> inlier;  // per input point
   int inlier_count = 0;
-  double rms = 0;            // RMS distance of the inliers to the line
+  double rms = 0;  // RMS distance of the inliers to the line
 };
 
 // RANSAC over point pairs (deterministic), then total least squares on the inliers, twice.

@@ -47,7 +47,9 @@ std::vector<cv::Point2d> PlaneHomography::map(const std::vector<cv::Point2d>& a)
   return b;
 }
 
-PlaneHomography PlaneHomography::inverse() const { return PlaneHomography(a_from_b_); }
+PlaneHomography PlaneHomography::inverse() const {
+  return PlaneHomography(a_from_b_);
+}
 
 double PlaneHomography::local_scale(const cv::Point2d& a) const {
   const double eps = 0.5;

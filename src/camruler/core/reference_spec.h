@@ -27,6 +27,7 @@ struct ReferenceSpec {
 // Accepts a4 a3 a5 letter legal card, "WxH" in mm (e.g. "100x150", either order) and
 // "disc:D" with D in mm. On failure returns nullopt and, if `error` is given, a sentence saying
 // what is accepted.
-std::optional<ReferenceSpec> parse_reference_spec(std::string_view text, std::string* error = nullptr);
+std::optional<ReferenceSpec> parse_reference_spec(std::string_view text,
+                                                  std::string* error = nullptr);
 
 }  // namespace camruler

@@ -6,6 +6,51 @@
 #include <cmath>
 
 namespace camruler {
+namespace {
+
+struct MinAreaRectangle {
+  double length = 0, width = 0, angle_deg = 0;
+};
+
+// Rotating calipers over the hull's edges. Shapes whose minimum-area rectangle is not unique
+// (every triangle has three of equal area, one per side) would flip between them under
+// noise, so near-ties (within 1 %) go to the longest rectangle: measurement and ground truth
+// then agree on which one is meant.
+MinAreaRectangle min_area_rectangle(const std::vector<cv::Point2f>& hull) {
+  struct Option {
+    double area, length, width, angle;
+  };
+  std::vector<Option> options;
+  const size_t n = hull.size();
+  for (size_t i = 0; i < n; ++i) {
+    const cv::Point2d e = cv::Point2d(hull[(i + 1) % n]) - cv::Point2d(hull[i]);
+    const double len = std::hypot(e.x, e.y);
+    if (len < 1e-9) continue;
+    const cv::Point2d u = e / len, v(-u.y, u.x);
+    double u0 = 1e300, u1 = -1e300, v0 = 1e300, v1 = -1e300;
+    for (const auto& p : hull) {
+      const double a = u.x * p.x + u.y * p.y, b = v.x * p.x + v.y * p.y;
+      u0 = std::min(u0, a), u1 = std::max(u1, a), v0 = std::min(v0, b), v1 = std::max(v1, b);
+    }
+    const double du = u1 - u0, dv = v1 - v0;
+    const double angle = std::atan2(du >= dv ? u.y : v.y, du >= dv ? u.x : v.x) * 180.0 / CV_PI;
+    options.push_back(
+        {du * dv, std::max(du, dv), std::min(du, dv), std::fmod(angle + 360.0, 180.0)});
+  }
+  MinAreaRectangle out;
+  if (options.empty()) return out;
+  double min_area = 1e300;
+  for (const auto& o : options) min_area = std::min(min_area, o.area);
+  const Option* best = nullptr;
+  for (const auto& o : options)
+    if (o.area <= min_area * 1.01 + 1e-12 && (!best || o.length > best->length + 1e-9)) best = &o;
+  out.length = best->length;
+  out.width = best->width;
+  out.angle_deg = best->angle;
+  return out;
+}
+
+}  // namespace
 
 ShapeMetrics compute_shape_metrics(const std::vector<cv::Point2d>& outline_mm) {
   ShapeMetrics m;
@@ -15,12 +60,12 @@ ShapeMetrics compute_shape_metrics(const std::vector<cv::Point2d>& outline_mm) {
   cv::Point2d origin = outline_mm.front();
   for (size_t i = 0; i < pts.size(); ++i) pts[i] = cv::Point2f(outline_mm[i] - origin);
 
-  const cv::RotatedRect rect = cv::minAreaRect(pts);
-  m.length_mm = std::max(rect.size.width, rect.size.height);
-  m.width_mm = std::min(rect.size.width, rect.size.height);
-  double angle = rect.angle + (rect.size.width >= rect.size.height ? 0.0 : 90.0);
-  angle = std::fmod(angle + 360.0, 180.0);
-  m.angle_deg = angle;
+  std::vector<cv::Point2f> hull;
+  cv::convexHull(pts, hull);
+  const MinAreaRectangle rect = min_area_rectangle(hull);
+  m.length_mm = rect.length;
+  m.width_mm = rect.width;
+  m.angle_deg = rect.angle_deg;
 
   double min_x = outline_mm[0].x, max_x = min_x, min_y = outline_mm[0].y, max_y = min_y;
   for (const auto& p : outline_mm) {
@@ -44,11 +89,9 @@ ShapeMetrics compute_shape_metrics(const std::vector<cv::Point2d>& outline_mm) {
     cy += (p.y + q.y) * cross;
   }
   m.area_mm2 = std::abs(a2) / 2.0;
-  m.centroid_mm = std::abs(a2) > 1e-12 ? origin + cv::Point2d(cx / (3.0 * a2), cy / (3.0 * a2))
-                                       : origin;
+  m.centroid_mm =
+      std::abs(a2) > 1e-12 ? origin + cv::Point2d(cx / (3.0 * a2), cy / (3.0 * a2)) : origin;
 
-  std::vector<cv::Point2f> hull;
-  cv::convexHull(pts, hull);
   double best = 0;
   for (size_t i = 0; i < hull.size(); ++i)
     for (size_t j = i + 1; j < hull.size(); ++j) best = std::max(best, cv::norm(hull[i] - hull[j]));

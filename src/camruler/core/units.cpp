@@ -11,18 +11,24 @@ std::optional<LengthUnit> parse_length_unit(std::string_view text) {
 
 std::string_view unit_suffix(LengthUnit unit) {
   switch (unit) {
-    case LengthUnit::kMillimetre: return "mm";
-    case LengthUnit::kCentimetre: return "cm";
-    case LengthUnit::kInch: return "in";
+    case LengthUnit::kMillimetre:
+      return "mm";
+    case LengthUnit::kCentimetre:
+      return "cm";
+    case LengthUnit::kInch:
+      return "in";
   }
   return "mm";
 }
 
 double mm_per_unit(LengthUnit unit) {
   switch (unit) {
-    case LengthUnit::kMillimetre: return 1.0;
-    case LengthUnit::kCentimetre: return 10.0;
-    case LengthUnit::kInch: return 25.4;
+    case LengthUnit::kMillimetre:
+      return 1.0;
+    case LengthUnit::kCentimetre:
+      return 10.0;
+    case LengthUnit::kInch:
+      return 25.4;
   }
   return 1.0;
 }

@@ -15,7 +15,9 @@ std::optional<LengthUnit> parse_length_unit(std::string_view text);
 std::string_view unit_suffix(LengthUnit unit);
 // Millimetres per one `unit` (1, 10, 25.4).
 double mm_per_unit(LengthUnit unit);
-inline double from_mm(double mm, LengthUnit unit) { return mm / mm_per_unit(unit); }
+inline double from_mm(double mm, LengthUnit unit) {
+  return mm / mm_per_unit(unit);
+}
 inline double area_from_mm2(double mm2, LengthUnit unit) {
   return mm2 / (mm_per_unit(unit) * mm_per_unit(unit));
 }

@@ -23,11 +23,14 @@ bool peek_size(const std::vector<uint8_t>& b, long long& w, long long& h) {
   if (b.size() >= 4 && b[0] == 0xFF && b[1] == 0xD8) {
     size_t i = 2;
     while (i + 9 < b.size()) {
-      if (b[i] != 0xFF) { ++i; continue; }
+      if (b[i] != 0xFF) {
+        ++i;
+        continue;
+      }
       const uint8_t marker = b[i + 1];
       const size_t len = size_t(b[i + 2]) << 8 | b[i + 3];
-      const bool sof = (marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 &&
-                        marker != 0xCC);
+      const bool sof =
+          (marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC);
       if (sof) {
         h = b[i + 5] << 8 | b[i + 6];
         w = b[i + 7] << 8 | b[i + 8];
@@ -62,8 +65,9 @@ std::variant<cv::Mat, LoadError> decode_image(const std::vector<uint8_t>& bytes,
                           " megapixels; downscale it first");
   }
   if (jpeg_is_truncated(bytes))
-    return make_error(LoadErrorKind::kTruncated, name,
-                      "the JPEG file is truncated (incomplete download or copy); get the whole file");
+    return make_error(
+        LoadErrorKind::kTruncated, name,
+        "the JPEG file is truncated (incomplete download or copy); get the whole file");
   cv::Mat image;
   try {
     image = cv::imdecode(bytes, cv::IMREAD_COLOR);
@@ -74,7 +78,8 @@ std::variant<cv::Mat, LoadError> decode_image(const std::vector<uint8_t>& bytes,
     return make_error(LoadErrorKind::kNotAnImage, name,
                       "not a readable image (JPEG, PNG, TIFF, BMP or WebP expected)");
   if (double(image.cols) * image.rows > options.max_megapixels * 1e6)
-    return make_error(LoadErrorKind::kTooLarge, name, "the image is over the megapixel limit; downscale it first");
+    return make_error(LoadErrorKind::kTooLarge, name,
+                      "the image is over the megapixel limit; downscale it first");
   return image;
 }
 
@@ -82,7 +87,8 @@ std::variant<cv::Mat, LoadError> load_image(const std::string& path, const LoadO
   std::ifstream file(path, std::ios::binary);
   if (!file)
     return make_error(LoadErrorKind::kNotFound, path, "cannot open the file; check the path");
-  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(file)),
+                             std::istreambuf_iterator<char>());
   return decode_image(bytes, path, options);
 }
 

@@ -23,7 +23,8 @@ struct LoadOptions {
 };
 
 // BGR CV_8UC3 image with EXIF orientation applied, or the reason it could not be read.
-std::variant<cv::Mat, LoadError> load_image(const std::string& path, const LoadOptions& options = {});
+std::variant<cv::Mat, LoadError> load_image(const std::string& path,
+                                            const LoadOptions& options = {});
 std::variant<cv::Mat, LoadError> decode_image(const std::vector<uint8_t>& bytes,
                                               const std::string& name,
                                               const LoadOptions& options = {});

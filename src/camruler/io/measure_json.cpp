@@ -7,7 +7,9 @@ namespace {
 
 using nlohmann::json;
 
-double round_to(double v, double step) { return std::round(v / step) * step; }
+double round_to(double v, double step) {
+  return std::round(v / step) * step;
+}
 
 json point(const cv::Point2d& p, double scale = 1.0, double step = 0.01) {
   return json::array({round_to(p.x / scale, step), round_to(p.y / scale, step)});
@@ -21,12 +23,18 @@ json matrix(const cv::Matx33d& m) {
 
 const char* failure_code(measure::MeasureFailure f) {
   switch (f) {
-    case measure::MeasureFailure::kNone: return "ok";
-    case measure::MeasureFailure::kNoReference: return "no_reference";
-    case measure::MeasureFailure::kLowConfidence: return "low_confidence";
-    case measure::MeasureFailure::kMultipleReferences: return "multiple_references";
-    case measure::MeasureFailure::kPartialReference: return "partial_reference";
-    case measure::MeasureFailure::kInvalidOptions: return "invalid_input";
+    case measure::MeasureFailure::kNone:
+      return "ok";
+    case measure::MeasureFailure::kNoReference:
+      return "no_reference";
+    case measure::MeasureFailure::kLowConfidence:
+      return "low_confidence";
+    case measure::MeasureFailure::kMultipleReferences:
+      return "multiple_references";
+    case measure::MeasureFailure::kPartialReference:
+      return "partial_reference";
+    case measure::MeasureFailure::kInvalidOptions:
+      return "invalid_input";
   }
   return "error";
 }
@@ -39,7 +47,9 @@ nlohmann::json measure_report_to_json(const measure::MeasureReport& report, Leng
   const double step = unit == LengthUnit::kMillimetre ? 0.01 : 0.0001;
   json j;
   j["schema"] = kMeasureSchema;
-  j["image"] = {{"name", image_name}, {"width", report.image_size.width}, {"height", report.image_size.height}};
+  j["image"] = {{"name", image_name},
+                {"width", report.image_size.width},
+                {"height", report.image_size.height}};
   j["units"] = std::string(unit_suffix(unit));
   j["method"] = measure::method_name(report.method);
   json ref = {{"type", report.reference.name},
@@ -79,7 +89,8 @@ nlohmann::json measure_report_to_json(const measure::MeasureReport& report, Leng
                        {"uncertainty", round_to(o.uncertainty_mm / u, step)},
                        {"center_px", point(o.center_in_image)},
                        {"center_sheet", point(o.center_in_sheet, u, step)},
-                       {"bbox_px", json::array({round_to(o.bbox_in_image.x, 0.01), round_to(o.bbox_in_image.y, 0.01),
+                       {"bbox_px", json::array({round_to(o.bbox_in_image.x, 0.01),
+                                                round_to(o.bbox_in_image.y, 0.01),
                                                 round_to(o.bbox_in_image.width, 0.01),
                                                 round_to(o.bbox_in_image.height, 0.01)})},
                        {"contour_px", contour},
@@ -92,7 +103,8 @@ nlohmann::json measure_report_to_json(const measure::MeasureReport& report, Leng
   }
   j["objects"] = objects;
   j["notes"] = report.notes;
-  if (!report.ok()) j["error"] = {{"code", failure_code(report.failure)}, {"message", report.message}};
+  if (!report.ok())
+    j["error"] = {{"code", failure_code(report.failure)}, {"message", report.message}};
   return j;
 }
 

@@ -40,12 +40,14 @@ std::string measure_csv_rows(const measure::MeasureReport& report, LengthUnit un
     const auto& m = o.metrics;
     out << csv_quote(image_name) << ',' << o.id << ',' << csv_quote(o.label) << ','
         << fmt(from_mm(m.length_mm, unit), d) << ',' << fmt(from_mm(m.width_mm, unit), d) << ','
-        << fmt(from_mm(m.extent_x_mm, unit), d) << ',' << fmt(from_mm(m.extent_y_mm, unit), d) << ','
-        << fmt(from_mm(m.diagonal_mm, unit), d) << ',' << fmt(area_from_mm2(m.area_mm2, unit), d) << ','
-        << fmt(from_mm(m.max_feret_mm, unit), d) << ',' << fmt(from_mm(o.uncertainty_mm, unit), d) << ','
-        << fmt(from_mm(o.center_in_sheet.x, unit), d) << ',' << fmt(from_mm(o.center_in_sheet.y, unit), d)
-        << ',' << unit_suffix(unit) << ',' << measure::method_name(report.method) << ','
-        << (o.has_height ? 1 : 0) << ',' << (o.overhangs_sheet ? 1 : 0) << '\n';
+        << fmt(from_mm(m.extent_x_mm, unit), d) << ',' << fmt(from_mm(m.extent_y_mm, unit), d)
+        << ',' << fmt(from_mm(m.diagonal_mm, unit), d) << ','
+        << fmt(area_from_mm2(m.area_mm2, unit), d) << ',' << fmt(from_mm(m.max_feret_mm, unit), d)
+        << ',' << fmt(from_mm(o.uncertainty_mm, unit), d) << ','
+        << fmt(from_mm(o.center_in_sheet.x, unit), d) << ','
+        << fmt(from_mm(o.center_in_sheet.y, unit), d) << ',' << unit_suffix(unit) << ','
+        << measure::method_name(report.method) << ',' << (o.has_height ? 1 : 0) << ','
+        << (o.overhangs_sheet ? 1 : 0) << '\n';
   }
   return out.str();
 }
@@ -55,22 +57,25 @@ std::string measure_svg(const measure::MeasureReport& report) {
   std::ostringstream s;
   s << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
     << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << fmt(w + 2 * m) << "mm\" height=\""
-    << fmt(h + 2 * m) << "mm\" viewBox=\"" << fmt(-m) << ' ' << fmt(-m) << ' ' << fmt(w + 2 * m) << ' '
-    << fmt(h + 2 * m) << "\">\n"
+    << fmt(h + 2 * m) << "mm\" viewBox=\"" << fmt(-m) << ' ' << fmt(-m) << ' ' << fmt(w + 2 * m)
+    << ' ' << fmt(h + 2 * m) << "\">\n"
     << "  <!-- camruler outlines in the reference sheet's frame; 1 unit = 1 mm -->\n"
     << "  <rect id=\"reference\" x=\"0\" y=\"0\" width=\"" << fmt(w) << "\" height=\"" << fmt(h)
     << "\" fill=\"none\" stroke=\"#999\" stroke-width=\"0.3\" stroke-dasharray=\"2 2\"/>\n";
   for (const auto& o : report.objects) {
-    s << "  <path id=\"object-" << o.id << "\" fill=\"none\" stroke=\"#000\" stroke-width=\"0.2\" d=\"";
+    s << "  <path id=\"object-" << o.id
+      << "\" fill=\"none\" stroke=\"#000\" stroke-width=\"0.2\" d=\"";
     for (size_t i = 0; i < o.outline_in_sheet.size(); ++i)
-      s << (i ? " L" : "M") << fmt(o.outline_in_sheet[i].x, 3) << ',' << fmt(o.outline_in_sheet[i].y, 3);
+      s << (i ? " L" : "M") << fmt(o.outline_in_sheet[i].x, 3) << ','
+        << fmt(o.outline_in_sheet[i].y, 3);
     s << " Z\"/>\n";
   }
   s << "</svg>\n";
   return s.str();
 }
 
-cv::Mat annotate_measurements(const cv::Mat& bgr, const measure::MeasureReport& report, LengthUnit unit) {
+cv::Mat annotate_measurements(const cv::Mat& bgr, const measure::MeasureReport& report,
+                              LengthUnit unit) {
   cv::Mat out = bgr.clone();
   const double s = std::max(1.0, std::max(bgr.cols, bgr.rows) / 1500.0);  // line/text scale
   const int thick = std::max(1, int(2 * s));
@@ -78,15 +83,17 @@ cv::Mat annotate_measurements(const cv::Mat& bgr, const measure::MeasureReport& 
     std::vector<cv::Point> q;
     for (const auto& c : report.sheet->corners_in_image) q.emplace_back(c);
     cv::polylines(out, q, true, cv::Scalar(0, 200, 0), thick, cv::LINE_AA);
-    cv::putText(out, report.reference.name + " " + fmt(report.sheet->confidence, 2), q[0] + cv::Point(int(8 * s), int(24 * s)),
-                cv::FONT_HERSHEY_SIMPLEX, 0.7 * s, cv::Scalar(0, 160, 0), thick, cv::LINE_AA);
+    cv::putText(out, report.reference.name + " " + fmt(report.sheet->confidence, 2),
+                q[0] + cv::Point(int(8 * s), int(24 * s)), cv::FONT_HERSHEY_SIMPLEX, 0.7 * s,
+                cv::Scalar(0, 160, 0), thick, cv::LINE_AA);
   }
   const auto suffix = std::string(unit_suffix(unit));
   const int d = unit == LengthUnit::kMillimetre ? 1 : 2;
   for (const auto& o : report.objects) {
     std::vector<cv::Point> c;
     for (const auto& p : o.contour_in_image) c.emplace_back(p);
-    cv::polylines(out, c, true, o.has_height ? cv::Scalar(0, 140, 255) : cv::Scalar(255, 80, 0), thick, cv::LINE_AA);
+    cv::polylines(out, c, true, o.has_height ? cv::Scalar(0, 140, 255) : cv::Scalar(255, 80, 0),
+                  thick, cv::LINE_AA);
     // Arrows along the long and short sides of the min-area rectangle, drawn in the sheet plane.
     const double a = o.metrics.angle_deg * CV_PI / 180.0;
     const cv::Point2d ul(std::cos(a), std::sin(a)), uw(-std::sin(a), std::cos(a));
@@ -100,11 +107,18 @@ cv::Mat annotate_measurements(const cv::Mat& bgr, const measure::MeasureReport& 
     arrow(ul, o.metrics.length_mm);
     arrow(uw, o.metrics.width_mm);
     std::string label(1, '#');
-    label.append(std::to_string(o.id)).append(" ").append(fmt(from_mm(o.metrics.length_mm, unit), d));
-    label.append(" x ").append(fmt(from_mm(o.metrics.width_mm, unit), d)).append(" ").append(suffix);
+    label.append(std::to_string(o.id))
+        .append(" ")
+        .append(fmt(from_mm(o.metrics.length_mm, unit), d));
+    label.append(" x ")
+        .append(fmt(from_mm(o.metrics.width_mm, unit), d))
+        .append(" ")
+        .append(suffix);
     const cv::Point at(int(o.bbox_in_image.x), int(o.bbox_in_image.y - 8 * s));
-    cv::putText(out, label, at, cv::FONT_HERSHEY_SIMPLEX, 0.6 * s, cv::Scalar(255, 255, 255), thick + 2, cv::LINE_AA);
-    cv::putText(out, label, at, cv::FONT_HERSHEY_SIMPLEX, 0.6 * s, cv::Scalar(20, 20, 20), thick, cv::LINE_AA);
+    cv::putText(out, label, at, cv::FONT_HERSHEY_SIMPLEX, 0.6 * s, cv::Scalar(255, 255, 255),
+                thick + 2, cv::LINE_AA);
+    cv::putText(out, label, at, cv::FONT_HERSHEY_SIMPLEX, 0.6 * s, cv::Scalar(20, 20, 20), thick,
+                cv::LINE_AA);
   }
   return out;
 }

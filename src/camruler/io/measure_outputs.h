@@ -20,6 +20,7 @@ std::string measure_csv_rows(const measure::MeasureReport& report, LengthUnit un
 std::string measure_svg(const measure::MeasureReport& report);
 
 // The photo with the sheet outline, object outlines, min-area rectangle arrows and labels.
-cv::Mat annotate_measurements(const cv::Mat& bgr, const measure::MeasureReport& report, LengthUnit unit);
+cv::Mat annotate_measurements(const cv::Mat& bgr, const measure::MeasureReport& report,
+                              LengthUnit unit);
 
 }  // namespace camruler::io

@@ -33,9 +33,9 @@ std::vector<cv::Point2d> correct_footprint(const std::vector<cv::Point2d>& conto
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(both, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
   if (contours.empty()) return at_base;
-  const auto& c = *std::max_element(contours.begin(), contours.end(), [](const auto& a, const auto& b) {
-    return cv::contourArea(a) < cv::contourArea(b);
-  });
+  const auto& c = *std::max_element(
+      contours.begin(), contours.end(),
+      [](const auto& a, const auto& b) { return cv::contourArea(a) < cv::contourArea(b); });
   std::vector<cv::Point2d> out;
   for (const auto& p : c) out.push_back(origin + cv::Point2d(p) / r);
   return out;

@@ -14,11 +14,16 @@ namespace {
 
 MeasureFailure to_measure_failure(SheetFailure f) {
   switch (f) {
-    case SheetFailure::kNone: return MeasureFailure::kNone;
-    case SheetFailure::kNotFound: return MeasureFailure::kNoReference;
-    case SheetFailure::kLowConfidence: return MeasureFailure::kLowConfidence;
-    case SheetFailure::kMultiple: return MeasureFailure::kMultipleReferences;
-    case SheetFailure::kPartial: return MeasureFailure::kPartialReference;
+    case SheetFailure::kNone:
+      return MeasureFailure::kNone;
+    case SheetFailure::kNotFound:
+      return MeasureFailure::kNoReference;
+    case SheetFailure::kLowConfidence:
+      return MeasureFailure::kLowConfidence;
+    case SheetFailure::kMultiple:
+      return MeasureFailure::kMultipleReferences;
+    case SheetFailure::kPartial:
+      return MeasureFailure::kPartialReference;
   }
   return MeasureFailure::kNoReference;
 }
@@ -29,7 +34,8 @@ std::vector<cv::Point2d> to_image(const std::vector<cv::Point2d>& outline_in_she
 }
 
 // The A4 paper's method: scale factors from the sheet's axis-aligned pixel box, one per axis.
-void apply_bbox_method(const SheetDetection& sheet, const ReferenceSpec& ref, ObjectMeasurement& o) {
+void apply_bbox_method(const SheetDetection& sheet, const ReferenceSpec& ref,
+                       ObjectMeasurement& o) {
   std::vector<cv::Point2f> corners(sheet.corners_in_image.begin(), sheet.corners_in_image.end());
   const cv::Rect2f sheet_box = cv::boundingRect(corners);
   const bool landscape = sheet_box.width > sheet_box.height;
@@ -110,7 +116,8 @@ MeasureReport measure_image(const cv::Mat& bgr, const MeasureOptions& options) {
     if (!focal) {
       focal = 0.9 * std::max(bgr.cols, bgr.rows);
       report.notes.push_back(
-          "focal length unknown (sheet seen nearly straight on, no EXIF): assumed 0.9 x image width "
+          "focal length unknown (sheet seen nearly straight on, no EXIF): assumed 0.9 x image "
+          "width "
           "for the height correction; the correction is small in such views");
     }
     K = cv::Matx33d(*focal, 0, principal.x, 0, *focal, principal.y, 0, 0, 1);
@@ -149,13 +156,15 @@ MeasureReport measure_image(const cv::Mat& bgr, const MeasureOptions& options) {
   });
   for (size_t i = 0; i < report.objects.size(); ++i) report.objects[i].id = int(i) + 1;
   if (options.method == MeasureMethod::kBbox)
-    report.notes.push_back("bbox method (the A4 paper): axis-aligned boxes and per-axis scale "
-                           "factors; valid only for a sheet square to the image, seen from above");
+    report.notes.push_back(
+        "bbox method (the A4 paper): axis-aligned boxes and per-axis scale "
+        "factors; valid only for a sheet square to the image, seen from above");
   bool any_height = false;
   for (const auto& o : report.objects) any_height |= o.has_height && !o.height_corrected;
   if (any_height)
-    report.notes.push_back("objects flagged has_height look three-dimensional: their size is the "
-                           "silhouette footprint, too large; give --object-height MM to correct it");
+    report.notes.push_back(
+        "objects flagged has_height look three-dimensional: their size is the "
+        "silhouette footprint, too large; give --object-height MM to correct it");
   return report;
 }
 

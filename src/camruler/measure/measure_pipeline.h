@@ -30,7 +30,7 @@ enum class MeasureMethod {
 const char* method_name(MeasureMethod method);
 
 struct MeasureOptions {
-  ReferenceSpec reference;                 // default A4
+  ReferenceSpec reference;  // default A4
   MeasureMethod method = MeasureMethod::kPlane;
   double min_confidence = 0.60;            // reference gate
   std::optional<double> object_height_mm;  // corrects the footprint of objects with height
@@ -43,35 +43,41 @@ struct MeasureOptions {
 };
 
 struct ObjectMeasurement {
-  int id = 0;                              // 1-based, in reading order
-  std::string label = "object";            // detector class name when a detector found it
-  ShapeMetrics metrics;                    // in the reference plane, mm (sheet frame)
-  double uncertainty_mm = 0;               // 1-sigma estimate of length/width error
+  int id = 0;                                 // 1-based, in reading order
+  std::string label = "object";               // detector class name when a detector found it
+  ShapeMetrics metrics;                       // in the reference plane, mm (sheet frame)
+  double uncertainty_mm = 0;                  // 1-sigma estimate of length/width error
   std::vector<cv::Point2d> contour_in_image;  // px
   std::vector<cv::Point2d> outline_in_sheet;  // mm
-  cv::Rect2d bbox_in_image;                // px
-  cv::Point2d center_in_image;             // px
-  cv::Point2d center_in_sheet;             // mm
-  bool overhangs_sheet = false;            // crosses the reference's edge
-  bool has_height = false;                 // looks three-dimensional (shadow / shaded sides)
-  bool height_corrected = false;           // footprint corrected with object_height_mm
-  bool touches_image_border = false;       // may be cut off: dimensions are a lower bound
-  double score = 1.0;                      // detector confidence, 1 for model-free
+  cv::Rect2d bbox_in_image;                   // px
+  cv::Point2d center_in_image;                // px
+  cv::Point2d center_in_sheet;                // mm
+  bool overhangs_sheet = false;               // crosses the reference's edge
+  bool has_height = false;                    // looks three-dimensional (shadow / shaded sides)
+  bool height_corrected = false;              // footprint corrected with object_height_mm
+  bool touches_image_border = false;          // may be cut off: dimensions are a lower bound
+  double score = 1.0;                         // detector confidence, 1 for model-free
 };
 
-enum class MeasureFailure { kNone, kNoReference, kLowConfidence, kMultipleReferences,
-                            kPartialReference, kInvalidOptions };
+enum class MeasureFailure {
+  kNone,
+  kNoReference,
+  kLowConfidence,
+  kMultipleReferences,
+  kPartialReference,
+  kInvalidOptions
+};
 
 struct MeasureReport {
   MeasureFailure failure = MeasureFailure::kNone;
-  std::string message;                     // a sentence for the user when it failed
+  std::string message;  // a sentence for the user when it failed
   MeasureMethod method = MeasureMethod::kPlane;
   ReferenceSpec reference;
-  std::optional<SheetDetection> sheet;     // the reference found (also on low confidence)
+  std::optional<SheetDetection> sheet;  // the reference found (also on low confidence)
   std::vector<ObjectMeasurement> objects;
-  std::vector<std::string> notes;          // e.g. "disc reference: scale only"
+  std::vector<std::string> notes;  // e.g. "disc reference: scale only"
   cv::Size image_size;
-  double mm_per_px_at_center = 0;          // local scale at the sheet centre
+  double mm_per_px_at_center = 0;  // local scale at the sheet centre
   bool ok() const { return failure == MeasureFailure::kNone; }
 };
 

@@ -16,7 +16,8 @@ struct Grid {
   double px_per_mm;
   cv::Size size;
   cv::Matx33d grid_from_sheet() const {
-    return {px_per_mm, 0, -origin_mm.x * px_per_mm, 0, px_per_mm, -origin_mm.y * px_per_mm, 0, 0, 1};
+    return {px_per_mm, 0, -origin_mm.x * px_per_mm, 0, px_per_mm, -origin_mm.y * px_per_mm, 0,
+            0,         1};
   }
   cv::Point2d to_sheet(const cv::Point2d& px) const { return origin_mm + px / px_per_mm; }
 };
@@ -29,28 +30,66 @@ cv::Mat warp(const cv::Mat& bgr, const PlaneHomography& sheet_from_image, const 
   return out;
 }
 
-// The outline of a mask's largest blob, moved half a pixel outwards so that it runs along the
-// pixel boundary rather than through the centres of the edge pixels.
-std::vector<cv::Point2d> outline_of(const cv::Mat& mask) {
+float sample(const cv::Mat& f32, double x, double y) {
+  const int x0 = std::clamp(int(std::floor(x)), 0, f32.cols - 2),
+            y0 = std::clamp(int(std::floor(y)), 0, f32.rows - 2);
+  const double fx = std::clamp(x - x0, 0.0, 1.0), fy = std::clamp(y - y0, 0.0, 1.0);
+  const float* r0 = f32.ptr<float>(y0);
+  const float* r1 = f32.ptr<float>(y0 + 1);
+  return float((1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x0 + 1]) +
+               fy * ((1 - fx) * r1[x0] + fx * r1[x0 + 1]));
+}
+
+// The outline of a mask's largest blob at sub-pixel precision: each boundary point is moved
+// along its outward normal to where the interpolated "unlike paper" level crosses the
+// threshold, so the outline does not snap to the pixel grid.
+std::vector<cv::Point2d> outline_of(const cv::Mat& mask, const cv::Mat& diff, double threshold) {
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
   if (contours.empty()) return {};
-  const auto& c = *std::max_element(contours.begin(), contours.end(), [](const auto& a, const auto& b) {
-    return cv::contourArea(a) < cv::contourArea(b);
-  });
+  const auto& c = *std::max_element(
+      contours.begin(), contours.end(),
+      [](const auto& a, const auto& b) { return cv::contourArea(a) < cv::contourArea(b); });
   const int n = int(c.size());
   std::vector<cv::Point2d> out;
-  if (n < 3) return out;
+  if (n < 3 || diff.cols < 2 || diff.rows < 2) return out;
   const double orientation = cv::contourArea(c, true) > 0 ? 1.0 : -1.0;
   out.reserve(n);
   for (int i = 0; i < n; ++i) {
-    const cv::Point2d prev(c[(i - 2 + n) % n]), next(c[(i + 2) % n]);
-    cv::Point2d t = next - prev;
+    const cv::Point2d prev(c[(i - 3 + n) % n]), next(c[(i + 3) % n]), p(c[i]);
+    const cv::Point2d t = next - prev;
     const double len = std::hypot(t.x, t.y);
-    cv::Point2d normal = len > 0 ? cv::Point2d(t.y, -t.x) / len : cv::Point2d(0, 0);
-    out.push_back(cv::Point2d(c[i]) - 0.5 * orientation * normal);
+    if (len == 0) {
+      out.push_back(p);
+      continue;
+    }
+    const cv::Point2d normal = orientation * cv::Point2d(t.y, -t.x) / len;  // outwards
+    // Walk outwards from inside until the level drops below the threshold.
+    double s_cross = 0.5;
+    double s_prev = -1.0;
+    float v_prev = sample(diff, p.x + s_prev * normal.x, p.y + s_prev * normal.y);
+    for (double s = -0.75; s <= 1.75; s += 0.25) {
+      const float v = sample(diff, p.x + s * normal.x, p.y + s * normal.y);
+      if (v_prev >= threshold && v < threshold) {
+        s_cross = s_prev + (v_prev - threshold) / std::max(1e-6f, v_prev - v) * (s - s_prev);
+        break;
+      }
+      s_prev = s;
+      v_prev = v;
+    }
+    out.push_back(p + s_cross * normal);
   }
-  return out;
+  // The crossings scatter by a tenth of a pixel or so (staircase normals, interpolation); the
+  // bounding rectangle of a scattered outline is biased outwards by the scatter's extremes, so
+  // average over a short window first.
+  std::vector<cv::Point2d> smooth(out.size());
+  const int half = n >= 20 ? 2 : 0;
+  for (int i = 0; i < n; ++i) {
+    cv::Point2d sum(0, 0);
+    for (int k = -half; k <= half; ++k) sum += out[(i + k + n) % n];
+    smooth[i] = sum / double(2 * half + 1);
+  }
+  return smooth;
 }
 
 }  // namespace
@@ -87,7 +126,8 @@ std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,
   cv::morphologyEx(object_mask, object_mask, cv::MORPH_CLOSE, k3);
 
   cv::Mat labels, stats, centroids;
-  const int count = cv::connectedComponentsWithStats(object_mask, labels, stats, centroids, 8, CV_32S);
+  const int count =
+      cv::connectedComponentsWithStats(object_mask, labels, stats, centroids, 8, CV_32S);
   std::vector<SegmentedObject> objects;
   const double min_area_px = options.min_object_area_mm2 * coarse.px_per_mm * coarse.px_per_mm;
   const cv::Rect sheet_inner(cv::Point(int(std::ceil((m + edge_mm) * coarse.px_per_mm)) + 1,
@@ -96,8 +136,9 @@ std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,
                                        int((m + H - edge_mm) * coarse.px_per_mm) - 2));
   for (int label = 1; label < count; ++label) {
     if (stats.at<int>(label, cv::CC_STAT_AREA) < min_area_px) continue;
-    const cv::Rect box(stats.at<int>(label, cv::CC_STAT_LEFT), stats.at<int>(label, cv::CC_STAT_TOP),
-                       stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT));
+    const cv::Rect box(
+        stats.at<int>(label, cv::CC_STAT_LEFT), stats.at<int>(label, cv::CC_STAT_TOP),
+        stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT));
     cv::Mat component = labels == label;
     SegmentedObject object;
     object.overhangs_sheet = (box & sheet_inner) != box;
@@ -109,8 +150,9 @@ std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,
       // Grow onto the table: GrabCut seeded with the object's part on the paper as foreground
       // and the bare paper as background.
       const int pad = int(m * coarse.px_per_mm);
-      const cv::Rect roi = cv::Rect(box.x - pad, box.y - pad, box.width + 2 * pad, box.height + 2 * pad) &
-                           cv::Rect(cv::Point(0, 0), coarse.size);
+      const cv::Rect roi =
+          cv::Rect(box.x - pad, box.y - pad, box.width + 2 * pad, box.height + 2 * pad) &
+          cv::Rect(cv::Point(0, 0), coarse.size);
       cv::Mat gc(roi.size(), CV_8U, cv::Scalar(cv::GC_PR_BGD));
       gc.setTo(cv::GC_BGD, on_sheet(roi) & ~object_mask(roi));
       cv::Mat seed;
@@ -118,7 +160,8 @@ std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,
       gc.setTo(cv::GC_FGD, seed);
       // Table pixels touching the object are a likely continuation of it.
       cv::Mat near;
-      cv::dilate(component(roi), near, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(9, 9)));
+      cv::dilate(component(roi), near,
+                 cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(9, 9)));
       gc.setTo(cv::GC_PR_FGD, near & ~on_sheet(roi) & (gc == cv::GC_PR_BGD));
       cv::Mat bgd, fgd;
       try {
@@ -140,12 +183,14 @@ std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,
 
     // Shadow cue: paper-coloured darkening in a ring around the object.
     cv::Mat ring_outer, ring_inner;
-    cv::dilate(full_component, ring_outer, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(21, 21)));
-    cv::dilate(full_component, ring_inner, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
+    cv::dilate(full_component, ring_outer,
+               cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(21, 21)));
+    cv::dilate(full_component, ring_inner,
+               cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
     cv::Mat ring = ring_outer & ~ring_inner & on_sheet;
     cv::Mat shadowish = (diff > 0.07) & (diff <= options.object_threshold) & ring;
-    object.shadow_fraction = double(cv::countNonZero(shadowish)) /
-                             std::max(1, cv::countNonZero(full_component));
+    object.shadow_fraction =
+        double(cv::countNonZero(shadowish)) / std::max(1, cv::countNonZero(full_component));
 
     // Fine pass.
     const cv::Rect cbox = cv::boundingRect(full_component);
@@ -162,15 +207,17 @@ std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,
     object.px_per_mm_fine = fine.px_per_mm;
     const cv::Mat fine_rect = warp(bgr, sheet_from_image, fine);
     const cv::Mat fine_paper = illumination->render(fine.size, fine.px_per_mm, fine.origin_mm);
-    const cv::Mat fine_diff = paper_difference(fine_rect, fine_paper);
+    cv::Mat fine_diff = paper_difference(fine_rect, fine_paper);
 
     // The coarse region, at fine resolution, bounds the object and gives its own level.
     cv::Mat region;
     const cv::Matx33d fine_from_coarse = fine.grid_from_sheet() * coarse.grid_from_sheet().inv();
-    cv::warpPerspective(full_component, region, cv::Mat(fine_from_coarse), fine.size, cv::INTER_NEAREST);
+    cv::warpPerspective(full_component, region, cv::Mat(fine_from_coarse), fine.size,
+                        cv::INTER_NEAREST);
     cv::Mat core;
-    cv::erode(region, core, cv::getStructuringElement(cv::MORPH_ELLIPSE,
-                                                      cv::Size(int(2 * fine.px_per_mm) | 1, int(2 * fine.px_per_mm) | 1)));
+    cv::erode(region, core,
+              cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(int(2 * fine.px_per_mm) | 1,
+                                                                    int(2 * fine.px_per_mm) | 1)));
     if (cv::countNonZero(core) == 0) core = region;
     std::vector<float> levels;
     for (int y = 0; y < core.rows; ++y)
@@ -188,21 +235,37 @@ std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,
       std::nth_element(levels.begin(), q9, levels.end());
       object.shading_spread = (*q9 - lo) / std::max(level, 1e-3);
     }
-    const double threshold = std::max(0.5 * level, 0.12);
+    // Locate the boundary on luma alone when the object is clearly darker than paper (see
+    // paper_luma_difference); colour only when brightness alone cannot tell it from paper.
+    double threshold = std::max(0.5 * level, 0.12);
+    {
+      const cv::Mat luma_diff = paper_luma_difference(fine_rect, fine_paper);
+      std::vector<float> luma_levels;
+      for (int y = 0; y < core.rows; ++y)
+        for (int x = 0; x < core.cols; ++x)
+          if (core.at<uchar>(y, x)) luma_levels.push_back(luma_diff.at<float>(y, x));
+      auto lmid = luma_levels.begin() + luma_levels.size() / 2;
+      std::nth_element(luma_levels.begin(), lmid, luma_levels.end());
+      if (*lmid >= 0.25) {
+        fine_diff = luma_diff;
+        threshold = 0.5 * *lmid;
+      }
+    }
     cv::Mat allowed;
-    cv::dilate(region, allowed, cv::getStructuringElement(cv::MORPH_ELLIPSE,
-                                                          cv::Size(int(3 * fine.px_per_mm) | 1, int(3 * fine.px_per_mm) | 1)));
+    cv::dilate(region, allowed,
+               cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(int(6 * fine.px_per_mm) | 1,
+                                                                     int(6 * fine.px_per_mm) | 1)));
     cv::Mat fine_mask = (fine_diff > threshold) & allowed;
     if (object.overhangs_sheet) {
       // Off the paper the ratio to paper means nothing: there the GrabCut region decides.
       cv::Mat sheet_fine = cv::Mat::zeros(fine.size, CV_8U);
       const cv::Point2d s0 = (cv::Point2d(0, 0) - fine.origin_mm) * fine.px_per_mm;
       const cv::Point2d s1 = (cv::Point2d(W, H) - fine.origin_mm) * fine.px_per_mm;
-      cv::rectangle(sheet_fine, cv::Rect(cv::Point(s0), cv::Point(s1)), cv::Scalar(255), cv::FILLED);
+      cv::rectangle(sheet_fine, cv::Rect(cv::Point(s0), cv::Point(s1)), cv::Scalar(255),
+                    cv::FILLED);
       fine_mask = (fine_mask & sheet_fine) | (region & ~sheet_fine);
     }
-    cv::morphologyEx(fine_mask, fine_mask, cv::MORPH_OPEN, k3);
-    std::vector<cv::Point2d> outline = outline_of(fine_mask);
+    std::vector<cv::Point2d> outline = outline_of(fine_mask, fine_diff, threshold);
     if (outline.size() < 3) continue;
     object.outline_in_sheet.reserve(outline.size());
     for (const auto& p : outline) object.outline_in_sheet.push_back(fine.to_sheet(p));

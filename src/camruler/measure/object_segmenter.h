@@ -24,16 +24,16 @@ struct SegmenterOptions {
   double coarse_px_per_mm = 2.0;
   double max_fine_px_per_mm = 12.0;
   double min_object_area_mm2 = 15.0;
-  double margin_mm = 40.0;        // around the sheet, for objects that overhang its edge
-  double object_threshold = 0.28; // coarse "unlike paper" level that marks an object
+  double margin_mm = 40.0;         // around the sheet, for objects that overhang its edge
+  double object_threshold = 0.28;  // coarse "unlike paper" level that marks an object
 };
 
 struct SegmentedObject {
   std::vector<cv::Point2d> outline_in_sheet;  // mm, closed polygon
   bool overhangs_sheet = false;
-  double shadow_fraction = 0;   // paper-coloured darkening around it, relative to its area
-  double shading_spread = 0;    // spread of brightness inside it (shaded faces of a 3D object)
-  double px_per_mm_fine = 0;    // resolution of the fine pass
+  double shadow_fraction = 0;  // paper-coloured darkening around it, relative to its area
+  double shading_spread = 0;   // spread of brightness inside it (shaded faces of a 3D object)
+  double px_per_mm_fine = 0;   // resolution of the fine pass
 };
 
 std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,

@@ -113,7 +113,8 @@ cv::Mat PaperIllumination::render(cv::Size size, double px_per_mm, cv::Point2d o
       grid.at<cv::Vec3f>(v, u) = cv::Vec3f(float(c[0]), float(c[1]), float(c[2]));
     }
   cv::Mat out;
-  cv::resize(grid, out, cv::Size(coarse.width * step, coarse.height * step), 0, 0, cv::INTER_LINEAR);
+  cv::resize(grid, out, cv::Size(coarse.width * step, coarse.height * step), 0, 0,
+             cv::INTER_LINEAR);
   return out(cv::Rect(0, 0, size.width, size.height)).clone();
 }
 
@@ -130,6 +131,23 @@ cv::Mat paper_difference(const cv::Mat& bgr_u8, const cv::Mat& paper) {
         const float chroma =
             std::max({std::abs(rb - luma), std::abs(rg - luma), std::abs(rr - luma)});
         o[x] = std::max(1.0f - luma, chroma);
+      }
+    }
+  });
+  return out;
+}
+
+cv::Mat paper_luma_difference(const cv::Mat& bgr_u8, const cv::Mat& paper) {
+  cv::Mat out(bgr_u8.size(), CV_32F);
+  cv::parallel_for_(cv::Range(0, bgr_u8.rows), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) {
+      const cv::Vec3b* p = bgr_u8.ptr<cv::Vec3b>(y);
+      const cv::Vec3f* q = paper.ptr<cv::Vec3f>(y);
+      float* o = out.ptr<float>(y);
+      for (int x = 0; x < bgr_u8.cols; ++x) {
+        const float luma = 0.114f * p[x][0] + 0.587f * p[x][1] + 0.299f * p[x][2];
+        const float paper_luma = 0.114f * q[x][0] + 0.587f * q[x][1] + 0.299f * q[x][2];
+        o[x] = 1.0f - luma / paper_luma;
       }
     }
   });

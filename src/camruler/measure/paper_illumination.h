@@ -33,5 +33,8 @@ class PaperIllumination {
 // "How unlike paper" each pixel is, 0 for bare paper, ~1 for black: max(1 - luma ratio, chroma
 // shift), from the image and the expected paper colour (both 3-channel, same size). CV_32F.
 cv::Mat paper_difference(const cv::Mat& bgr_u8, const cv::Mat& paper_bgr_f32);
+// Only the brightness part, 1 - luma ratio (CV_32F). JPEG keeps luma at full resolution but
+// halves chroma, so boundaries are located on luma wherever the object is darker than paper.
+cv::Mat paper_luma_difference(const cv::Mat& bgr_u8, const cv::Mat& paper_bgr_f32);
 
 }  // namespace camruler::measure

@@ -15,8 +15,8 @@ namespace {
 using Quad = std::array<cv::Point2d, 4>;
 
 struct Candidate {
-  Quad quad;          // image px (full resolution), clockwise as displayed
-  double score = 0;   // coarse plausibility, 0..1
+  Quad quad;         // image px (full resolution), clockwise as displayed
+  double score = 0;  // coarse plausibility, 0..1
   double area_px = 0;
 };
 
@@ -38,10 +38,30 @@ bool is_convex(const Quad& q) {
   return true;
 }
 
+// The line of one side: fitted to the outline points along the segment a-b (away from its ends,
+// where corners and covering objects bend the outline), so that it is accurate to a fraction of
+// a pixel rather than to the polygon approximation's tolerance.
+Line2d side_line(const cv::Point& a, const cv::Point& b, const std::vector<cv::Point>& contour) {
+  const cv::Point2d pa(a), pb(b);
+  const double len = cv::norm(pb - pa);
+  const Line2d chord{pa, (pb - pa) / len};
+  std::vector<cv::Point2d> near;
+  for (const auto& q : contour) {
+    const cv::Point2d p(q);
+    const double t = (p - pa).dot(chord.direction) / len;
+    if (t > 0.1 && t < 0.9 && std::abs(chord.signed_distance(p)) < 4.0) near.push_back(p);
+  }
+  if (near.size() < 8) return chord;
+  auto fit = fit_line_robust(near, 1.0);
+  if (!fit) return chord;
+  return fit->line;
+}
+
 // Four sides from a convex outline: the four longest edges of its polygon approximation, in
 // order, intersected. A corner hidden under an object shows as an extra short edge, which is
 // dropped, so the corner is recovered where the two long sides meet.
-std::optional<Quad> quad_from_hull(const std::vector<cv::Point>& hull) {
+std::optional<Quad> quad_from_hull(const std::vector<cv::Point>& hull,
+                                   const std::vector<cv::Point>& contour) {
   const double perimeter = cv::arcLength(hull, true);
   std::vector<cv::Point> poly;
   for (double eps : {0.01, 0.015, 0.02, 0.03}) {
@@ -59,9 +79,8 @@ std::optional<Quad> quad_from_hull(const std::vector<cv::Point>& hull) {
   Quad quad;
   for (int k = 0; k < 4; ++k) {
     const int i = sides[k], j = sides[(k + 1) % 4];
-    const cv::Point2d a0(poly[i]), a1(poly[(i + 1) % n]), b0(poly[j]), b1(poly[(j + 1) % n]);
-    const Line2d la{a0, (a1 - a0) / cv::norm(a1 - a0)}, lb{b0, (b1 - b0) / cv::norm(b1 - b0)};
-    auto p = intersect(la, lb);
+    auto p = intersect(side_line(poly[i], poly[(i + 1) % n], contour),
+                       side_line(poly[j], poly[(j + 1) % n], contour));
     if (!p) return std::nullopt;
     quad[(k + 1) % 4] = *p;
   }
@@ -84,18 +103,23 @@ std::vector<Candidate> find_candidates(const cv::Mat& small_bgr, double to_full)
   std::vector<Candidate> out;
   const double image_area = double(small_bgr.cols) * small_bgr.rows;
   const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5));
-  for (double t : {otsu, otsu * 0.8, otsu * 1.15, otsu * 0.65, otsu * 1.3}) {
+  // Saturation is unreliable in dim, tinted light (noise and a warm cast raise it), so every
+  // threshold is tried with and without the low-saturation gate.
+  for (int pass = 0; pass < 10; ++pass) {
+    const double factors[5] = {1.0, 0.8, 1.15, 0.65, 1.3};
+    const double t = otsu * factors[pass % 5];
     if (t >= 250) continue;
-    cv::Mat mask = (gray > t) & low_sat;
+    cv::Mat mask = gray > t;
+    if (pass < 5) mask &= low_sat;
     cv::morphologyEx(mask, mask, cv::MORPH_OPEN, kernel);
     std::vector<std::vector<cv::Point>> contours;
-    cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+    cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
     for (const auto& contour : contours) {
       const double area = cv::contourArea(contour);
       if (area < 0.01 * image_area) continue;
       std::vector<cv::Point> hull;
       cv::convexHull(contour, hull);
-      auto quad = quad_from_hull(hull);
+      auto quad = quad_from_hull(hull, contour);
       if (!quad || !is_convex(*quad)) continue;
       double qa = quad_area(*quad);
       if (qa < 0) {  // make clockwise as displayed (positive area in y-down coordinates)
@@ -109,7 +133,8 @@ std::vector<Candidate> find_candidates(const cv::Mat& small_bgr, double to_full)
       Candidate c;
       for (int i = 0; i < 4; ++i) c.quad[i] = (*quad)[i] * to_full;
       c.area_px = qa * to_full * to_full;
-      c.score = std::clamp((fill - 0.5) / 0.45, 0.0, 1.0) * std::clamp((hull_fit - 0.8) / 0.18, 0.0, 1.0);
+      c.score =
+          std::clamp((fill - 0.5) / 0.45, 0.0, 1.0) * std::clamp((hull_fit - 0.8) / 0.18, 0.0, 1.0);
       if (c.score > 0.05) out.push_back(c);
     }
   }
@@ -193,6 +218,12 @@ std::optional<Refined> refine_quad(const cv::Mat& bgr, const Quad& quad, double 
     cv::Point2d normal(d.y, -d.x);
     if (normal.dot((a + b) * 0.5 - centre) < 0) normal = -normal;
     auto side = refine_side(bgr, a, b, normal, search, 4.0);
+    // Under strong fall-off (flash, vignetting) the bright-region outline follows an
+    // iso-brightness line inside the paper rather than its edge: search much wider outwards.
+    if (!side)
+      side = refine_side(bgr, a + normal * (0.04 * cv::norm(b - a)),
+                         b + normal * (0.04 * cv::norm(b - a)), normal,
+                         std::max(search, 0.05 * cv::norm(b - a)), 4.0);
     if (!side) return std::nullopt;
     sides[i] = *side;
   }
@@ -233,9 +264,30 @@ Oriented orient(const Quad& q, const ReferenceSpec& ref, const cv::Size& image_s
     if (out.focal) f = *out.focal;
   }
   double ratio = cv::norm(q[3] - q[0]) / cv::norm(q[1] - q[0]);  // side 0-3 over side 0-1
-  if (image_from_unit) {
-    const cv::Matx33d K(f, 0, principal.x, 0, f, principal.y, 0, 0, 1);
-    ratio = axis_scale_ratio(image_from_unit->matrix(), K);
+  auto ratio_for = [&](double focal) {
+    const cv::Matx33d K(focal, 0, principal.x, 0, focal, principal.y, 0, 0, 1);
+    return axis_scale_ratio(image_from_unit->matrix(), K);
+  };
+  bool focal_fits = false;
+  if (image_from_unit && out.focal) {
+    ratio = ratio_for(f);
+    const double m = ratio >= 1 ? ratio : 1 / ratio;
+    // Near-degenerate views give a focal length from noise; trust it only if it explains the
+    // reference's proportions.
+    focal_fits = std::abs(std::log(m / ref.aspect())) < 0.1;
+    if (!focal_fits) out.focal.reset();
+  }
+  if (image_from_unit && !focal_fits) {
+    // Focal length undetermined (one or both vanishing points at infinity): the aspect depends
+    // on it, so take the plausible focal length that fits the reference best.
+    const double max_side = std::max(image_size.width, image_size.height);
+    double best_err = 1e9;
+    for (double k = 0.5; k <= 2.5; k += 0.05) {
+      const double r = ratio_for(k * max_side);
+      const double m = r >= 1 ? r : 1 / r;
+      const double err = std::abs(std::log(m / ref.aspect()));
+      if (err < best_err) best_err = err, ratio = r;
+    }
   }
   // ratio > 1: side 0-3 is long, so corner order q0 q1 q2 q3 already runs short side first.
   int start = ratio >= 1.0 ? 0 : 1;
@@ -250,7 +302,9 @@ Oriented orient(const Quad& q, const ReferenceSpec& ref, const cv::Size& image_s
   return out;
 }
 
-double gaussian_score(double x, double sigma) { return std::exp(-0.5 * (x / sigma) * (x / sigma)); }
+double gaussian_score(double x, double sigma) {
+  return std::exp(-0.5 * (x / sigma) * (x / sigma));
+}
 
 bool inside_image(const Quad& q, const cv::Size& size, double margin) {
   for (const auto& p : q)
@@ -263,7 +317,7 @@ bool inside_image(const Quad& q, const cv::Size& size, double margin) {
 std::optional<SheetDetection> evaluate_candidate(const cv::Mat& bgr, const Candidate& c,
                                                  const ReferenceSpec& ref, double coarse_px) {
   // Two passes: a wide search from the coarse outline, then a narrow one around the first fit.
-  auto first = refine_quad(bgr, c.quad, std::max(4.0, 2.5 * coarse_px));
+  auto first = refine_quad(bgr, c.quad, std::max(6.0, 4.0 * coarse_px));
   if (!first) return std::nullopt;
   auto refined = refine_quad(bgr, first->quad, 3.0);
   if (!refined) refined = first;
@@ -282,7 +336,7 @@ std::optional<SheetDetection> evaluate_candidate(const cv::Mat& bgr, const Candi
   det.landscape_in_image = std::abs(d.x) > std::abs(d.y);
   // Confidence: how much of each side is a clean edge, how straight it is, whether the shape
   // has the reference's proportions, and how plausible the coarse region was.
-  const double edge_term = std::clamp((refined->inlier_fraction - 0.25) / 0.5, 0.0, 1.0);
+  const double edge_term = std::clamp((refined->inlier_fraction - 0.25) / 0.75, 0.0, 1.0);
   const double rms_term = gaussian_score(std::max(0.0, refined->rms - 0.35), 0.6);
   const double aspect_term = gaussian_score(o.aspect_error, 0.12);
   const double region_term = 0.5 + 0.5 * c.score;
@@ -312,21 +366,31 @@ SheetReport detect_sheet(const cv::Mat& bgr, const SheetDetectorOptions& options
   else
     small = bgr;
   std::vector<Candidate> candidates = find_candidates(small, 1.0 / scale);
-  std::sort(candidates.begin(), candidates.end(),
-            [](const Candidate& a, const Candidate& b) { return a.area_px * a.score > b.area_px * b.score; });
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+    return a.area_px * a.score > b.area_px * b.score;
+  });
 
   struct Scored {
     SheetDetection det;
     Candidate cand;
   };
-  std::vector<Scored> found;
+  // Every candidate is refined (the thresholds give different outlines of the same sheet, and
+  // the best-fitting one wins); overlapping results are merged afterwards.
+  std::vector<Scored> evaluated;
   for (const Candidate& c : candidates) {
-    bool duplicate = false;
-    for (const Scored& s : found) duplicate |= quads_overlap(c.quad, s.cand.quad) && quads_overlap(s.cand.quad, c.quad);
-    if (duplicate) continue;
+    if (evaluated.size() >= 12) break;
     if (auto det = evaluate_candidate(bgr, c, options.reference, 1.0 / scale))
-      found.push_back({*det, c});
-    if (found.size() >= 4) break;
+      evaluated.push_back({*det, c});
+  }
+  std::sort(evaluated.begin(), evaluated.end(),
+            [](const Scored& a, const Scored& b) { return a.det.confidence > b.det.confidence; });
+  std::vector<Scored> found;
+  for (const Scored& e : evaluated) {
+    bool duplicate = false;
+    for (const Scored& f : found)
+      duplicate |= quads_overlap(e.det.corners_in_image, f.det.corners_in_image) ||
+                   quads_overlap(f.det.corners_in_image, e.det.corners_in_image);
+    if (!duplicate) found.push_back(e);
   }
   if (found.empty()) {
     report.failure = SheetFailure::kNotFound;
@@ -335,8 +399,6 @@ SheetReport detect_sheet(const cv::Mat& bgr, const SheetDetectorOptions& options
                     "and not mostly covered";
     return report;
   }
-  std::sort(found.begin(), found.end(),
-            [](const Scored& a, const Scored& b) { return a.det.confidence > b.det.confidence; });
   const Scored& best = found.front();
   report.best_candidate = best.det;
   int confident = 0;
@@ -348,8 +410,9 @@ SheetReport detect_sheet(const cv::Mat& bgr, const SheetDetectorOptions& options
   }
   if (!inside_image(best.det.corners_in_image, bgr.size(), 2.0)) {
     report.failure = SheetFailure::kPartial;
-    report.reason = "the sheet is cut off by the edge of the photo: step back or zoom out so that "
-                    "all four corners are in view";
+    report.reason =
+        "the sheet is cut off by the edge of the photo: step back or zoom out so that "
+        "all four corners are in view";
     return report;
   }
   if (best.det.confidence < options.min_confidence) {

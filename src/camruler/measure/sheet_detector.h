@@ -26,9 +26,9 @@
 namespace camruler::measure {
 
 struct SheetDetectorOptions {
-  ReferenceSpec reference;       // default A4
-  double min_confidence = 0.60;  // the A4 paper's gate; below it no measurement is made
-  int coarse_max_side_px = 1024; // the candidate search runs on a copy at most this large
+  ReferenceSpec reference;        // default A4
+  double min_confidence = 0.60;   // the A4 paper's gate; below it no measurement is made
+  int coarse_max_side_px = 1024;  // the candidate search runs on a copy at most this large
 };
 
 struct SheetDetection {
@@ -52,7 +52,7 @@ enum class SheetFailure { kNone, kNotFound, kLowConfidence, kMultiple, kPartial 
 struct SheetReport {
   std::optional<SheetDetection> sheet;  // set when failure == kNone
   SheetFailure failure = SheetFailure::kNotFound;
-  std::string reason;                   // a sentence for the user when it failed
+  std::string reason;                            // a sentence for the user when it failed
   std::optional<SheetDetection> best_candidate;  // the rejected best guess (low confidence)
 };
 
