@@ -92,7 +92,8 @@ TEST_F(CliTrack, TracksDetectionsAndEvaluatesThem) {
   EXPECT_EQ(std::count(pred.begin(), pred.end(), '\n'), 20);
   EXPECT_EQ(pred.substr(0, pred.find('\n')), "1,1,13.00,50.00,40.00,40.00,0.9,-1,-1,-1");
   ASSERT_EQ(run("eval track --gt " + path("gt.txt") + " --pred " + path("pred.txt")), 0);
-  EXPECT_NE(read("out.txt").find("MOTA  1.000  IDF1  1.000  HOTA 1.000  IDSW    0"), std::string::npos)
+  EXPECT_NE(read("out.txt").find("MOTA  1.000  IDF1  1.000  HOTA 1.000  IDSW    0"),
+            std::string::npos)
       << read("out.txt");
   EXPECT_EQ(run("eval track --gt " + path("missing.txt") + " --pred " + path("pred.txt")), 3);
 }
