@@ -337,7 +337,7 @@ RunFn setup_stereo_run(CLI::App& sub) {
         j["id"] = obj.id;
         j["class"] = obj.detection.class_name.empty() ? std::to_string(obj.detection.class_id)
                                                       : obj.detection.class_name;
-        j["score"] = std::round(obj.detection.score * 1000) / 1000;
+        j["score"] = std::round(double(obj.detection.score) * 1000) / 1000;
         j["box_left"] = box_json(obj.detection.box_in_image);
         j["matched"] = m.matched;
         j["match_score"] = std::round(m.score * 1000) / 1000;

@@ -1,0 +1,139 @@
+// The stereo commands on bad input: one sentence and a documented exit code, never a crash.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <unistd.h>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code = -1;
+  std::string out;
+};
+
+Result run(const std::string& args) {
+  const fs::path log =
+      fs::temp_directory_path() / cv::format("camruler_stereo_cli_%d.log", int(::getpid()));
+  std::string cmd = CAMRULER_BINARY;
+  cmd += ' ';
+  cmd += args;
+  cmd += " > ";
+  cmd += log.string();
+  cmd += " 2>&1";
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(log);
+  std::stringstream s;
+  s << in.rdbuf();
+  r.out = s.str();
+  fs::remove(log);
+  return r;
+}
+
+class StereoCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!fs::exists(CAMRULER_BINARY)) GTEST_SKIP() << "camruler is not built";
+    dir_ = fs::temp_directory_path() / cv::format("camruler_stereo_cli_%d", int(::getpid()));
+    fs::create_directories(dir_ / "l");
+    fs::create_directories(dir_ / "r");
+    cv::Mat img(120, 160, CV_8UC3);
+    cv::RNG rng(3);
+    rng.fill(img, cv::RNG::UNIFORM, 0, 255);
+    cv::GaussianBlur(img, img, cv::Size(0, 0), 1.5);
+    const cv::Matx23d shift(1, 0, -6, 0, 1, 0);
+    cv::Mat right;
+    cv::warpAffine(img, right, shift, img.size());
+    for (int i = 1; i <= 3; ++i) {
+      const std::string name = cv::format("f%d.png", i);
+      cv::imwrite((dir_ / "l" / name).string(), img);
+      if (i <= 2) cv::imwrite((dir_ / "r" / name).string(), right);
+    }
+    std::ofstream(dir_ / "boxes.txt")
+        << "1,7,40,30,50,40,0.9,-1,-1,-1\n2,7,40,30,50,40,0.9,-1,-1,-1\n";
+  }
+  void TearDown() override {
+    if (!dir_.empty()) fs::remove_all(dir_);
+  }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+TEST_F(StereoCli, SidesOfDifferentLengthsAreRefused) {
+  const Result r = run("stereo run --left " + path("l") + " --right " + path("r") + " --boxes " +
+                       path("boxes.txt") + " --focal 500 --baseline 60");
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("same number"), std::string::npos) << r.out;
+}
+
+TEST_F(StereoCli, SuppliedBoxesAreMeasuredWithTheirIds) {
+  fs::remove(dir_ / "l" / "f3.png");
+  const Result r = run("stereo run --left " + path("l") + " --right " + path("r") + " --boxes " +
+                       path("boxes.txt") + " --focal 500 --baseline 60");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("\"id\":7"), std::string::npos) << r.out;
+  std::istringstream lines(r.out);
+  std::string line;
+  std::getline(lines, line);
+  const nlohmann::json frame = nlohmann::json::parse(line);
+  ASSERT_EQ(frame["objects"].size(), 1u);
+  const auto& object = frame["objects"][0];
+  EXPECT_EQ(object["id"], 7);
+  EXPECT_TRUE(object["matched"]);
+  EXPECT_NEAR(object["disparity_px"].get<double>(), 6.0, 0.1);
+  EXPECT_NEAR(object["distance_mm"].get<double>(), 5000, 50);  // 500 px * 60 mm / 6 px
+  EXPECT_NEAR(object["width_mm"].get<double>(), 500, 5);       // 50 px * 5000 mm / 500 px
+  EXPECT_NE(r.out.find("\"summary\""), std::string::npos);
+  EXPECT_NE(r.out.find("\"match\""), std::string::npos);
+}
+
+TEST_F(StereoCli, ACalibrationForAnotherImageSizeIsRefused) {
+  {
+    std::ofstream yml(path("rig.yml"));
+    yml << "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n";
+    for (const char* m : {"M1", "M2"})
+      yml << m
+          << ": !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 500., 0., 80., 0., "
+             "500., 60., 0., 0., 1. ]\n";
+    for (const char* d : {"D1", "D2"})
+      yml << d
+          << ": !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n   data: [ 0., 0., 0., 0., 0. "
+             "]\n";
+    yml << "R: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 1., 0., 0., 0., 1., "
+           "0., 0., 0., 1. ]\n";
+    yml << "T: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [ -60., 0., 0. ]\n";
+  }
+  fs::remove(dir_ / "l" / "f3.png");
+  const Result r = run("stereo run --left " + path("l") + " --right " + path("r") + " --boxes " +
+                       path("boxes.txt") + " --calib " + path("rig.yml"));
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("640x480"), std::string::npos) << r.out;
+}
+
+TEST_F(StereoCli, ANeverFoundChessboardAndBadOptionsGetTheirCodes) {
+  fs::remove(dir_ / "l" / "f3.png");
+  Result r = run("stereo calibrate --left " + path("l") + " --right " + path("r") + " --board 9x6");
+  EXPECT_EQ(r.code, 4) << r.out;
+  EXPECT_NE(r.out.find("not found"), std::string::npos) << r.out;
+  r = run("calibrate " + path("l") + " --board 9by6");
+  EXPECT_EQ(r.code, 2) << r.out;
+  r = run("stereo run --left " + path("l") + " --right " + path("r") +
+          " --focal 500 --baseline 60");
+  EXPECT_EQ(r.code, 2) << r.out;
+  r = run("stereo run --left /nonexistent.mp4 --right " + path("r") + " --boxes " +
+          path("boxes.txt") + " --focal 500 --baseline 60");
+  EXPECT_EQ(r.code, 3) << r.out;
+  r = run("stereo fit /nonexistent.csv -o " + path("m.yml"));
+  EXPECT_EQ(r.code, 3) << r.out;
+}
+
+}  // namespace
