@@ -256,6 +256,23 @@ std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,
                cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(int(6 * fine.px_per_mm) | 1,
                                                                      int(6 * fine.px_per_mm) | 1)));
     cv::Mat fine_mask = (fine_diff > threshold) & allowed;
+    {
+      // A coloured object's cast shadow is dark paper, not colour: drop paper-coloured pixels
+      // (the shadow), keeping a pixel of margin so the luma boundary decides the exact edge.
+      const cv::Mat chroma = paper_chroma_difference(fine_rect, fine_paper);
+      std::vector<float> cl;
+      for (int y = 0; y < core.rows; ++y)
+        for (int x = 0; x < core.cols; ++x)
+          if (core.at<uchar>(y, x)) cl.push_back(chroma.at<float>(y, x));
+      auto cmid = cl.begin() + cl.size() / 2;
+      std::nth_element(cl.begin(), cmid, cl.end());
+      if (*cmid > 0.25) {
+        cv::Mat coloured = chroma > 0.4 * *cmid;
+        cv::morphologyEx(coloured, coloured, cv::MORPH_OPEN, k3);
+        cv::dilate(coloured, coloured, k3, cv::Point(-1, -1), 2);
+        fine_mask &= coloured;
+      }
+    }
     if (object.overhangs_sheet) {
       // Off the paper the ratio to paper means nothing: there the GrabCut region decides.
       cv::Mat sheet_fine = cv::Mat::zeros(fine.size, CV_8U);

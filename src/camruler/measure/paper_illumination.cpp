@@ -137,6 +137,24 @@ cv::Mat paper_difference(const cv::Mat& bgr_u8, const cv::Mat& paper) {
   return out;
 }
 
+cv::Mat paper_chroma_difference(const cv::Mat& bgr_u8, const cv::Mat& paper) {
+  cv::Mat out(bgr_u8.size(), CV_32F);
+  cv::parallel_for_(cv::Range(0, bgr_u8.rows), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) {
+      const cv::Vec3b* p = bgr_u8.ptr<cv::Vec3b>(y);
+      const cv::Vec3f* q = paper.ptr<cv::Vec3f>(y);
+      float* o = out.ptr<float>(y);
+      for (int x = 0; x < bgr_u8.cols; ++x) {
+        const float rb = p[x][0] / q[x][0], rg = p[x][1] / q[x][1], rr = p[x][2] / q[x][2];
+        const float luma = 0.114f * rb + 0.587f * rg + 0.299f * rr;
+        o[x] = std::max({std::abs(rb - luma), std::abs(rg - luma), std::abs(rr - luma)}) /
+               std::max(luma, 0.05f);
+      }
+    }
+  });
+  return out;
+}
+
 cv::Mat paper_luma_difference(const cv::Mat& bgr_u8, const cv::Mat& paper) {
   cv::Mat out(bgr_u8.size(), CV_32F);
   cv::parallel_for_(cv::Range(0, bgr_u8.rows), [&](const cv::Range& rows) {

@@ -36,5 +36,8 @@ cv::Mat paper_difference(const cv::Mat& bgr_u8, const cv::Mat& paper_bgr_f32);
 // Only the brightness part, 1 - luma ratio (CV_32F). JPEG keeps luma at full resolution but
 // halves chroma, so boundaries are located on luma wherever the object is darker than paper.
 cv::Mat paper_luma_difference(const cv::Mat& bgr_u8, const cv::Mat& paper_bgr_f32);
+// Only the colour part: the largest channel ratio's departure from the luma ratio (CV_32F).
+// Shadows darken paper without changing it, so this tells a coloured object from its shadow.
+cv::Mat paper_chroma_difference(const cv::Mat& bgr_u8, const cv::Mat& paper_bgr_f32);
 
 }  // namespace camruler::measure

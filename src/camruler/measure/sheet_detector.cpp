@@ -220,10 +220,11 @@ std::optional<Refined> refine_quad(const cv::Mat& bgr, const Quad& quad, double 
     auto side = refine_side(bgr, a, b, normal, search, 4.0);
     // Under strong fall-off (flash, vignetting) the bright-region outline follows an
     // iso-brightness line inside the paper rather than its edge: search much wider outwards.
+    // The window runs from just inside the outline to 30 % of the side's length beyond it.
+    const double reach = 0.15 * cv::norm(b - a);
     if (!side)
-      side = refine_side(bgr, a + normal * (0.04 * cv::norm(b - a)),
-                         b + normal * (0.04 * cv::norm(b - a)), normal,
-                         std::max(search, 0.05 * cv::norm(b - a)), 4.0);
+      side = refine_side(bgr, a + normal * (reach - search), b + normal * (reach - search), normal,
+                         reach + search, 4.0);
     if (!side) return std::nullopt;
     sides[i] = *side;
   }
