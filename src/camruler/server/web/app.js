@@ -80,7 +80,7 @@
     document.body.dataset.state = stateName;
   }
   function showMessage(text, hint = '') {
-    ui.messageText.textContent = text;
+    ui.messageText.textContent = text ? text.charAt(0).toUpperCase() + text.slice(1) : '';
     ui.messageHint.textContent = hint;
     ui.message.hidden = false;
   }
