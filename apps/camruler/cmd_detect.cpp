@@ -32,6 +32,7 @@ struct DetectArgs {
   int batch = 1;
   std::string json;      // file, or "-" for stdout
   std::string annotate;  // folder for annotated copies
+  bool timings = false;
 };
 
 double round1(double v) {
@@ -108,15 +109,8 @@ int run_detect(const DetectArgs& a) {
                            {"images", nlohmann::json::array()}};
   int failed = 0;
   const bool json_stdout = a.json == "-";
-  for (const std::string& path : a.images) {
-    auto loaded = io::load_image(path);
-    if (auto* e = std::get_if<io::LoadError>(&loaded)) {
-      std::cerr << "camruler detect: " << e->message << "\n";
-      ++failed;
-      continue;
-    }
-    const cv::Mat& bgr = std::get<cv::Mat>(loaded);
-    const auto found = detector->detect(bgr);
+  auto report_image = [&](const std::string& path, const cv::Mat& bgr,
+                          const std::vector<detect::Detection>& found) -> int {
     nlohmann::json entry = {{"image", path},
                             {"image_size_wh", {bgr.cols, bgr.rows}},
                             {"detections", nlohmann::json::array()}};
@@ -141,6 +135,45 @@ int run_detect(const DetectArgs& a) {
       }
     }
     report["images"].push_back(std::move(entry));
+    return 0;
+  };
+  // Images are read --batch at a time so that a batch shares one forward pass.
+  std::vector<std::pair<std::string, cv::Mat>> pending;
+  detect::YoloTimings spent;
+  auto flush = [&]() -> int {
+    std::vector<cv::Mat> images;
+    for (const auto& p : pending) images.push_back(p.second);
+    const auto results = detector->detect_batch(images);
+    const auto& t = detector->last_timings();
+    spent.preprocess_ms += t.preprocess_ms;
+    spent.forward_ms += t.forward_ms;
+    spent.postprocess_ms += t.postprocess_ms;
+    spent.images += t.images;
+    for (std::size_t k = 0; k < pending.size(); ++k) {
+      if (int code = report_image(pending[k].first, pending[k].second, results[k])) return code;
+    }
+    pending.clear();
+    return 0;
+  };
+  for (const std::string& path : a.images) {
+    auto loaded = io::load_image(path);
+    if (auto* e = std::get_if<io::LoadError>(&loaded)) {
+      std::cerr << "camruler detect: " << e->message << "\n";
+      ++failed;
+      continue;
+    }
+    pending.emplace_back(path, std::get<cv::Mat>(std::move(loaded)));
+    if (int(pending.size()) >= std::max(1, a.batch)) {
+      if (int code = flush()) return code;
+    }
+  }
+  if (int code = flush()) return code;
+  if (a.timings && spent.images > 0) {
+    const double n = spent.images;
+    std::cerr << std::fixed << std::setprecision(1) << "timings per image (input "
+              << detector->input_size() << "): preprocess " << spent.preprocess_ms / n
+              << " ms, forward " << spent.forward_ms / n << " ms, postprocess "
+              << spent.postprocess_ms / n << " ms\n";
   }
   if (json_stdout) {
     std::cout << report.dump(1) << "\n";
@@ -172,6 +205,7 @@ RunFn setup_detect(CLI::App& sub) {
   sub.add_option("--batch", a->batch, "Images per forward pass (default 1)");
   sub.add_option("--json", a->json, "Write the detections as JSON to this file ('-': stdout)");
   sub.add_option("--annotate", a->annotate, "Write a copy of each image with boxes to this folder");
+  sub.add_flag("--timings", a->timings, "Print the time per stage and image on stderr");
   return [a] { return run_detect(*a); };
 }
 
