@@ -20,6 +20,8 @@
 // Results match Ultralytics' `predict` on the same export: centered letterbox with pad 114,
 // RGB, 1/255; candidates with best class score > threshold; class-aware greedy NMS; at most
 // max_detections boxes, sorted by score.
+//
+// A detector is not thread-safe (it owns one cv::dnn::Net): use one per thread.
 #pragma once
 
 #include "camruler/detect/detector.h"
