@@ -1,0 +1,140 @@
+// Work-plane localization speed (issue 6): M-Calib's correction step (Algorithms 1 and 2) per
+// object, the whole `locate` on a 2592x1944 photo (the paper's camera), and the board finders.
+// Scenes are generated (synth/workplane_scene.h) once: boxes 10-60 mm tall, 15-40 degrees tilt.
+//
+//   camruler_bench_plane [--benchmark_filter=Correction|Locate|Board]
+//
+// Counters: objects per image, E_u and E_l sizes, and the pose-corrected and cuboid errors (mm)
+// of the benchmarked scene, so that speed is never read without accuracy.
+#include "camruler/plane/board_calibration.h"
+#include "camruler/plane/edge_shift.h"
+#include "camruler/plane/locate.h"
+#include "camruler/synth/workplane_scene.h"
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <map>
+
+namespace {
+
+using namespace camruler;
+
+struct Fixture {
+  synth::WorkplaneSceneSpec spec;
+  synth::WorkplaneScene empty, scene;
+  plane::PlaneCalibration cal;
+  plane::LocateReport report;
+  double pose_err = 0, cuboid_err = 0;
+};
+
+const Fixture& fixture(int width, int height) {
+  static std::map<int, Fixture> cache;
+  auto it = cache.find(width);
+  if (it != cache.end()) return it->second;
+  Fixture f;
+  synth::RandomWorkplaneOptions o;
+  o.width = width, o.height = height, o.f_px = 1500.0 * width / 1600;
+  o.min_boxes = 3, o.max_boxes = 3;
+  f.spec = synth::random_workplane_scene(o, 3);
+  f.empty = synth::render_workplane(f.spec, false);
+  f.scene = synth::render_workplane(f.spec, true);
+  plane::BoardCalibrationOptions co;
+  co.intrinsics = plane::CameraIntrinsics{f.empty.intrinsics, {}, f.empty.bgr.size()};
+  const plane::BoardSpec board{f.spec.board_squares_x - 1, f.spec.board_squares_y - 1,
+                               f.spec.square_mm};
+  f.cal = *plane::calibrate_board(f.empty.bgr, board, co).calibration;
+  f.report = plane::locate_objects(f.cal, f.scene.bgr, {});
+  const plane::BoardFrame frame = plane::board_frame_from_grid(f.empty.grid_corners_in_image, board,
+                                                               f.cal.origin, f.cal.x_clockwise);
+  int n = 0;
+  for (const auto& truth : f.scene.boxes) {
+    const cv::Vec2d q =
+        frame.plane_from_grid * cv::Vec3d(truth.box.center_in_board.x / board.square_mm - 1,
+                                          truth.box.center_in_board.y / board.square_mm - 1, 1);
+    const cv::Point2d want(q[0], q[1]);
+    const plane::LocatedObject* best = nullptr;
+    for (const auto& ob : f.report.objects)
+      if (!best || cv::norm(ob.naive_center_mm - want) < cv::norm(best->naive_center_mm - want))
+        best = &ob;
+    if (!best || !best->corrected_pose_center_mm || !best->cuboid) continue;
+    f.pose_err += cv::norm(*best->corrected_pose_center_mm - want);
+    f.cuboid_err += cv::norm(best->cuboid->center_in_plane - want);
+    ++n;
+  }
+  if (n) f.pose_err /= n, f.cuboid_err /= n;
+  return cache.emplace(width, std::move(f)).first->second;
+}
+
+// Algorithms 1 and 2 on every object's E_u and E_l; time per object.
+void BM_CorrectionStep(benchmark::State& state) {
+  const Fixture& f = fixture(int(state.range(0)), int(state.range(1)));
+  size_t eu = 0, el = 0, objects = 0;
+  for (const auto& o : f.report.objects)
+    if (!o.upper_edge.empty()) eu += o.upper_edge.size(), el += o.lower_edge.size(), ++objects;
+  if (objects == 0) {
+    state.SkipWithError("no object with a visible side");
+    return;
+  }
+  for (auto _ : state) {
+    for (const auto& o : f.report.objects) {
+      if (o.upper_edge.empty()) continue;
+      auto initial = plane::largest_min_distance_shift(o.upper_edge, o.lower_edge);
+      auto refined = plane::refine_shift(o.upper_edge, o.lower_edge, *initial, 200);
+      benchmark::DoNotOptimize(refined);
+    }
+  }
+  state.SetItemsProcessed(int64_t(state.iterations() * objects));
+  state.counters["objects"] = double(objects);
+  state.counters["E_u_pts"] = double(eu) / objects;
+  state.counters["E_l_pts"] = double(el) / objects;
+  state.counters["ms_per_object"] = benchmark::Counter(
+      double(objects), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_CorrectionStep)->Args({1600, 1200})->Args({2592, 1944})->Unit(benchmark::kMillisecond);
+
+void BM_Locate(benchmark::State& state) {
+  const Fixture& f = fixture(int(state.range(0)), int(state.range(1)));
+  plane::LocateTimings sum;
+  for (auto _ : state) {
+    const plane::LocateReport r = plane::locate_objects(f.cal, f.scene.bgr, {});
+    sum.find_ms += r.timings.find_ms, sum.segment_ms += r.timings.segment_ms;
+    sum.correct_ms += r.timings.correct_ms, sum.cuboid_ms += r.timings.cuboid_ms;
+    benchmark::DoNotOptimize(r);
+  }
+  const double n = double(state.iterations());
+  state.counters["objects"] = double(f.report.objects.size());
+  state.counters["find_ms"] = sum.find_ms / n;
+  state.counters["segment_ms"] = sum.segment_ms / n;
+  state.counters["correct_ms"] = sum.correct_ms / n;
+  state.counters["cuboid_ms"] = sum.cuboid_ms / n;
+  state.counters["pose_err_mm"] = f.pose_err;
+  state.counters["cuboid_err_mm"] = f.cuboid_err;
+}
+BENCHMARK(BM_Locate)->Args({1600, 1200})->Args({2592, 1944})->Unit(benchmark::kMillisecond);
+
+void BM_BoardCalibration(benchmark::State& state) {
+  const Fixture& f = fixture(2592, 1944);
+  plane::BoardCalibrationOptions co;
+  co.finder = plane::BoardFinder(state.range(0));
+  const plane::BoardSpec board{f.spec.board_squares_x - 1, f.spec.board_squares_y - 1,
+                               f.spec.square_mm};
+  double rms = 0;
+  for (auto _ : state) {
+    auto r = plane::calibrate_board(f.empty.bgr, board, co);
+    rms = r.calibration ? r.calibration->rms_mm : -1;
+    benchmark::DoNotOptimize(r);
+  }
+  state.SetLabel(plane::board_finder_name(co.finder));
+  state.counters["rms_mm"] = rms;
+}
+BENCHMARK(BM_BoardCalibration)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Iterations(3)
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

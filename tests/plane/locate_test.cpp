@@ -1,0 +1,169 @@
+#include "camruler/plane/locate.h"
+#include "camruler/io/locate_json.h"
+#include "camruler/io/plane_calibration_io.h"
+#include "camruler/synth/workplane_scene.h"
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <filesystem>
+
+namespace camruler::plane {
+namespace {
+
+struct Calibrated {
+  synth::WorkplaneSceneSpec spec;
+  synth::WorkplaneScene empty, scene;
+  PlaneCalibration cal;
+};
+
+Calibrated make(uint64_t seed, bool give_intrinsics, synth::RandomWorkplaneOptions o = {}) {
+  Calibrated c;
+  c.spec = synth::random_workplane_scene(o, seed);
+  c.empty = synth::render_workplane(c.spec, false);
+  c.scene = synth::render_workplane(c.spec, true);
+  BoardCalibrationOptions options;
+  if (give_intrinsics)
+    options.intrinsics = CameraIntrinsics{c.empty.intrinsics, {}, c.empty.bgr.size()};
+  const BoardSpec board{c.spec.board_squares_x - 1, c.spec.board_squares_y - 1, c.spec.square_mm};
+  auto report = calibrate_board(c.empty.bgr, board, options);
+  EXPECT_TRUE(report.calibration) << report.reason;
+  if (report.calibration) c.cal = *report.calibration;
+  return c;
+}
+
+cv::Point2d truth_in_plane(const Calibrated& c, const cv::Point2d& world) {
+  const BoardSpec board{c.spec.board_squares_x - 1, c.spec.board_squares_y - 1, c.spec.square_mm};
+  const BoardFrame frame =
+      board_frame_from_grid(c.empty.grid_corners_in_image, board, c.cal.origin, c.cal.x_clockwise);
+  const cv::Vec2d q = frame.plane_from_grid *
+                      cv::Vec3d(world.x / c.spec.square_mm - 1, world.y / c.spec.square_mm - 1, 1);
+  return {q[0], q[1]};
+}
+
+TEST(Locate, GeneratedBoxesAreLocatedBetterThanTheNaiveCentre) {
+  double naive = 0, corrected = 0, pose = 0, cuboid = 0;
+  int n = 0;
+  for (uint64_t seed : {4u, 6u}) {
+    SCOPED_TRACE(seed);
+    const Calibrated c = make(seed, true);
+    const LocateReport report = locate_objects(c.cal, c.scene.bgr, {});
+    ASSERT_TRUE(report.ok()) << report.reason;
+    ASSERT_EQ(report.objects.size(), c.scene.boxes.size());
+    for (const auto& truth : c.scene.boxes) {
+      const cv::Point2d want = truth_in_plane(c, truth.box.center_in_board);
+      const LocatedObject* best = nullptr;
+      for (const auto& o : report.objects)
+        if (!best || cv::norm(o.naive_center_mm - want) < cv::norm(best->naive_center_mm - want))
+          best = &o;
+      ASSERT_TRUE(best->corrected_center_mm && best->corrected_pose_center_mm && best->cuboid);
+      naive += cv::norm(best->naive_center_mm - want);
+      corrected += cv::norm(*best->corrected_center_mm - want);
+      pose += cv::norm(*best->corrected_pose_center_mm - want);
+      cuboid += cv::norm(best->cuboid->center_in_plane - want);
+      EXPECT_NEAR(best->cuboid->height_mm, truth.box.height_mm, 1.5);
+      ++n;
+    }
+  }
+  naive /= n, corrected /= n, pose /= n, cuboid /= n;
+  EXPECT_GT(naive, 2.0);  // the boxes' sides do shift the silhouette
+  EXPECT_LT(corrected, naive);
+  EXPECT_LT(pose, 1.0);
+  EXPECT_LT(cuboid, 0.5);
+}
+
+TEST(Locate, EmptyBoardHasNoObjects) {
+  const Calibrated c = make(7, false);
+  const LocateReport report = locate_objects(c.cal, c.empty.bgr, {});
+  ASSERT_TRUE(report.ok());
+  EXPECT_TRUE(report.objects.empty());
+}
+
+TEST(Locate, ImageOfAnotherSizeIsRefusedWithAReason) {
+  const Calibrated c = make(7, false);
+  cv::Mat smaller;
+  cv::resize(c.scene.bgr, smaller, cv::Size(), 0.5, 0.5);
+  const LocateReport report = locate_objects(c.cal, smaller, {});
+  EXPECT_FALSE(report.ok());
+  EXPECT_NE(report.reason.find("1600x1200"), std::string::npos);
+}
+
+TEST(Locate, StraightDownViewWithoutPoseIsMarkedNotCrashed) {
+  synth::WorkplaneSceneSpec spec;
+  spec.camera = synth::look_at_board({150, 112, 520}, {150, 112, 0}, 0, 1500, 1600, 1200);
+  synth::WorkplaneBox box;
+  box.center_in_board = {150, 112};
+  spec.boxes = {box};
+  const auto empty = synth::render_workplane(spec, false);
+  const auto scene = synth::render_workplane(spec, true);
+  auto cal = calibrate_board(empty.bgr, {11, 8, 25}, {});
+  ASSERT_TRUE(cal.calibration) << cal.reason;
+  const LocateReport report = locate_objects(*cal.calibration, scene.bgr, {});
+  ASSERT_TRUE(report.ok());
+  ASSERT_EQ(report.objects.size(), 1u);
+  const LocatedObject& o = report.objects[0];
+  if (!report.pose_known) {
+    EXPECT_FALSE(o.reliable);
+    EXPECT_FALSE(o.warnings.empty());
+  }
+  // Seen from straight above its centre, the silhouette's centre is the box's.
+  EXPECT_LT(cv::norm(o.naive_center_mm - cv::Point2d(150, 112)), 1.0);
+}
+
+TEST(PlaneCalibrationIo, YamlRoundTripKeepsTheMapping) {
+  const Calibrated c = make(4, true);
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "camruler_plane_test.yaml").string();
+  ASSERT_EQ(io::write_plane_calibration(path, c.cal), "");
+  auto read = io::read_plane_calibration(path);
+  ASSERT_TRUE(std::holds_alternative<PlaneCalibration>(read)) << std::get<std::string>(read);
+  const PlaneCalibration& back = std::get<PlaneCalibration>(read);
+  EXPECT_EQ(back.image_size, c.cal.image_size);
+  EXPECT_EQ(back.board.inner_cols, c.cal.board.inner_cols);
+  EXPECT_EQ(back.corners_in_image.size(), c.cal.corners_in_image.size());
+  ASSERT_TRUE(back.pose);
+  EXPECT_TRUE(back.pose->from_given_intrinsics);
+  EXPECT_EQ(back.up_sign, c.cal.up_sign);
+  for (cv::Point2d px : {cv::Point2d(400, 300), cv::Point2d(1200, 900)}) {
+    EXPECT_LT(cv::norm(plane_from_pixel(back, px) - plane_from_pixel(c.cal, px)), 1e-9);
+    EXPECT_LT(
+        cv::norm(*pixel_from_plane(back, {50, 60, 20}) - *pixel_from_plane(c.cal, {50, 60, 20})),
+        1e-9);
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(PlaneCalibrationIo, WrongFilesGiveSentences) {
+  auto missing = io::read_plane_calibration("/nonexistent/plane.yaml");
+  ASSERT_TRUE(std::holds_alternative<std::string>(missing));
+  EXPECT_NE(std::get<std::string>(missing).find("does not exist"), std::string::npos);
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "camruler_not_plane.yaml").string();
+  {
+    cv::FileStorage fs(path, cv::FileStorage::WRITE);
+    fs << "camera_matrix" << cv::Mat(cv::Matx33d(1000, 0, 320, 0, 1000, 240, 0, 0, 1));
+    fs << "image_width" << 640 << "image_height" << 480;
+  }
+  auto other = io::read_plane_calibration(path);
+  ASSERT_TRUE(std::holds_alternative<std::string>(other));
+  EXPECT_NE(std::get<std::string>(other).find("plane calibrate"), std::string::npos);
+  auto intrinsics = io::read_camera_intrinsics(path);
+  ASSERT_TRUE(std::holds_alternative<CameraIntrinsics>(intrinsics));
+  EXPECT_EQ(std::get<CameraIntrinsics>(intrinsics).image_size, cv::Size(640, 480));
+  std::filesystem::remove(path);
+}
+
+TEST(LocateJson, ReportHasSchemaAndCentres) {
+  const Calibrated c = make(3, true);
+  const LocateReport report = locate_objects(c.cal, c.scene.bgr, {});
+  const nlohmann::json j = io::locate_report_to_json(report, c.cal, "scene.png");
+  EXPECT_EQ(j["schema"], io::kLocateSchema);
+  EXPECT_EQ(j["objects"].size(), report.objects.size());
+  ASSERT_FALSE(report.objects.empty());
+  EXPECT_TRUE(j["objects"][0]["cuboid"].is_object());
+  EXPECT_EQ(j["objects"][0]["center_mm"].size(), 2u);
+}
+
+}  // namespace
+}  // namespace camruler::plane
