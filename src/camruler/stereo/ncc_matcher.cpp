@@ -136,7 +136,8 @@ StereoMatch match_in_right(const cv::Mat& left_gray, const cv::Mat& right_gray,
   const cv::Rect templ = t & cv::Rect(0, 0, left_gray.cols, left_gray.rows);
   const double dmin = options.min_disparity_px;
   const double dmax = options.max_disparity_px > 0 ? options.max_disparity_px : double(templ.x);
-  if (dmax < dmin) {
+  if (dmax < dmin || (options.max_disparity_px <= 0 && templ.x <= std::max(0.0, dmin))) {
+    // At the left image's left edge an object lies further left in the right image.
     match.reason = "the object leaves the right image";
     return match;
   }
