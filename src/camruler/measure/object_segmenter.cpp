@@ -197,7 +197,7 @@ std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,
     const double native = 1.0 / sheet_from_image.inverse().local_scale(
                                     coarse.to_sheet((cbox.tl() + cbox.br()) * 0.5));
     Grid fine;
-    fine.px_per_mm = std::clamp(1.5 / std::max(native, 1e-6), 4.0, options.max_fine_px_per_mm);
+    fine.px_per_mm = std::clamp(1.2 / std::max(native, 1e-6), 4.0, options.max_fine_px_per_mm);
     const double pad_mm = 3.0;
     const cv::Point2d tl = coarse.to_sheet(cbox.tl()) - cv::Point2d(pad_mm, pad_mm);
     const cv::Point2d br = coarse.to_sheet(cbox.br()) + cv::Point2d(pad_mm, pad_mm);
@@ -214,10 +214,20 @@ std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,
     const cv::Matx33d fine_from_coarse = fine.grid_from_sheet() * coarse.grid_from_sheet().inv();
     cv::warpPerspective(full_component, region, cv::Mat(fine_from_coarse), fine.size,
                         cv::INTER_NEAREST);
-    cv::Mat core;
-    cv::erode(region, core,
-              cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(int(2 * fine.px_per_mm) | 1,
-                                                                    int(2 * fine.px_per_mm) | 1)));
+    // Morphology at coarse resolution, then warped: large kernels at fine resolution would cost
+    // more than the rest of the fine pass.
+    auto to_fine = [&](const cv::Mat& coarse_mask) {
+      cv::Mat out;
+      cv::warpPerspective(coarse_mask, out, cv::Mat(fine_from_coarse), fine.size,
+                          cv::INTER_NEAREST);
+      return out;
+    };
+    cv::Mat coarse_core, coarse_allowed;
+    cv::erode(full_component, coarse_core,
+              cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
+    cv::dilate(full_component, coarse_allowed,
+               cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(13, 13)));
+    cv::Mat core = to_fine(coarse_core);
     if (cv::countNonZero(core) == 0) core = region;
     std::vector<float> levels;
     for (int y = 0; y < core.rows; ++y)
@@ -251,10 +261,7 @@ std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,
         threshold = 0.5 * *lmid;
       }
     }
-    cv::Mat allowed;
-    cv::dilate(region, allowed,
-               cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(int(6 * fine.px_per_mm) | 1,
-                                                                     int(6 * fine.px_per_mm) | 1)));
+    const cv::Mat allowed = to_fine(coarse_allowed);
     cv::Mat fine_mask = (fine_diff > threshold) & allowed;
     {
       // A coloured object's cast shadow is dark paper, not colour: drop paper-coloured pixels

@@ -22,7 +22,7 @@ namespace camruler::measure {
 
 struct SegmenterOptions {
   double coarse_px_per_mm = 2.0;
-  double max_fine_px_per_mm = 12.0;
+  double max_fine_px_per_mm = 8.0;  // 0.125 mm pixels; sub-pixel outlines do the rest
   double min_object_area_mm2 = 15.0;
   double margin_mm = 40.0;         // around the sheet, for objects that overhang its edge
   double object_threshold = 0.28;  // coarse "unlike paper" level that marks an object
