@@ -129,6 +129,10 @@ TEST(NccMatcher, PatchesIgnoreTheBackgroundAroundAnObject) {
   const StereoMatch patches = match_in_right(left, right, box, options);
   ASSERT_TRUE(patches.matched) << patches.reason;
   EXPECT_NEAR(patches.disparity_px, 40, 0.2);
+  // The whole box does not find the object's disparity here (it is pulled off or falls below
+  // the gate), which is why patches are searched along the whole range by default.
+  const StereoMatch whole = match_in_right(left, right, box);
+  EXPECT_FALSE(whole.matched && std::abs(whole.disparity_px - 40) < 1) << whole.disparity_px;
 }
 
 }  // namespace

@@ -174,6 +174,18 @@ StereoMatch match_in_right(const cv::Mat& left_gray, const cv::Mat& right_gray,
     const int pw = std::max(7, int(inner_w / cells)), ph = std::max(7, int(inner_h / cells));
     const double x0 = templ.x + (templ.width - inner_w) / 2,
                  y0 = templ.y + (templ.height - inner_h) / 2;
+    // The whole box's match, background and all, is near the object's disparity: the patches
+    // search around it rather than along the whole row (several times faster on wide images).
+    double patch_dmin = dmin, patch_dmax = dmax;
+    if (options.patch_range_from_box) {
+      const Peak whole = match_rect(left_gray, right_gray, templ, dmin, dmax, options.band_px,
+                                    options.coarse_above_px);
+      if (whole.ok && whole.score >= 0.3) {
+        const double d = templ.x - whole.x_sub;
+        patch_dmin = std::max(dmin, 0.5 * d - 4);
+        patch_dmax = std::min(dmax, 1.6 * d + 8);
+      }
+    }
     std::vector<double> disparities, scores, rows;
     for (int j = 0; j < cells; ++j)
       for (int i = 0; i < cells; ++i) {
@@ -181,8 +193,9 @@ StereoMatch match_in_right(const cv::Mat& left_gray, const cv::Mat& right_gray,
         p &= templ;
         if (p.width < 5 || p.height < 5) continue;
         if (stddev_of(left_gray(p)) < options.min_patch_stddev) continue;
-        const Peak peak = match_rect(left_gray, right_gray, p, dmin, std::min(dmax, double(p.x)),
-                                     options.band_px, options.coarse_above_px);
+        const Peak peak =
+            match_rect(left_gray, right_gray, p, patch_dmin, std::min(patch_dmax, double(p.x)),
+                       options.band_px, options.coarse_above_px);
         if (!peak.ok || peak.score < options.min_score) continue;
         disparities.push_back(p.x - peak.x_sub);
         scores.push_back(peak.score);

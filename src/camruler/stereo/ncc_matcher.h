@@ -36,7 +36,11 @@ struct MatchOptions {
   double inner_fraction = 0.8;
   double min_patch_stddev = 4.0;
   // kPatches: the disparity reported is this quantile of the patches in the mode's cluster.
-  double foreground_quantile = 0.75;  // grey levels; flatter patches match anywhere and are skipped
+  double foreground_quantile = 0.75;
+  // kPatches: search the patches within [0.5 d - 4, 1.6 d + 8] px of the whole box's disparity d
+  // (when the whole box matches with a score of at least 0.3), else along the whole range.
+  // Faster, but wrong when the background dominates the box and pulls d far off.
+  bool patch_range_from_box = false;  // grey levels; flatter patches match anywhere and are skipped
   // Templates larger than this (px) are first matched on a reduced pyramid level, then refined
   // at full resolution around the coarse peak (same result on textured objects, much faster).
   int coarse_above_px = 48;
