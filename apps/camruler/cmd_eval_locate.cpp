@@ -100,7 +100,8 @@ int run_eval_locate(const EvalLocateArgs& a) {
   locate_options.anchor = a.anchor == "top" ? plane::CorrectionAnchor::kTopFace
                                             : plane::CorrectionAnchor::kSilhouetteHalf;
 
-  Sum naive, ratio, corrected, corrected_pose, cuboid, size_err, height_err;
+  Sum naive, ratio, corrected, corrected_pose, cuboid, cuboid_reliable, pose_reliable, size_err,
+      height_err;
   int truths = 0, missed = 0, spurious = 0, no_board = 0, unreliable = 0;
   double locate_ms = 0;
   if (!a.quiet) {
@@ -183,11 +184,13 @@ int run_eval_locate(const EvalLocateArgs& a) {
       if (ob.corrected_pose_center_mm) {
         const Errors e = error_of(*ob.corrected_pose_center_mm, want);
         corrected_pose.add(e);
+        if (ob.reliable) pose_reliable.add(e);
         std::snprintf(pose_err, sizeof pose_err, "%6.2f", e.err);
       }
       if (ob.cuboid) {
         const Errors e = error_of(ob.cuboid->center_in_plane, want);
         cuboid.add(e);
+        if (ob.reliable) cuboid_reliable.add(e);
         std::snprintf(cub, sizeof cub, "%7.2f %7.2f %7.2f", e.dx, e.dy, e.err);
         const double dl =
             std::abs(ob.cuboid->length_mm - std::max(truth.box.length_mm, truth.box.width_mm));
@@ -211,7 +214,9 @@ int run_eval_locate(const EvalLocateArgs& a) {
   std::printf("%-22s %8s %8s %8s %8s %5s\n", "method", "dx", "dy", "error", "worst", "n");
   std::cout << naive.row("naive (silhouette)") << ratio.row("naive, ratio r only")
             << corrected.row("M-Calib (uniform V_ul)")
-            << corrected_pose.row("M-Calib + pose height") << cuboid.row("cuboid fit");
+            << corrected_pose.row("M-Calib + pose height") << cuboid.row("cuboid fit")
+            << pose_reliable.row("  +pose, reliable only")
+            << cuboid_reliable.row("  cuboid, reliable only");
   std::printf("paper (Table 3): traditional 12.54, regression 2.34, M-Calib 1.55 mm\n");
   if (size_err.n)
     std::printf("cuboid size: mean |dL| %.3f  |dW| %.3f  |dH| %.3f mm\n", size_err.dx / size_err.n,
