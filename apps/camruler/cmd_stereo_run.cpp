@@ -15,6 +15,7 @@
 #include "camruler/stereo/distance_model.h"
 #include "camruler/stereo/ncc_matcher.h"
 #include "camruler/stereo/rectifier.h"
+#include "camruler/track/track_smoother.h"
 #include "camruler/track/tracker.h"
 
 #include <nlohmann/json.hpp>
@@ -47,6 +48,7 @@ struct Options {
   std::string disparity = "subpixel";
   std::string video, output;
   long max_frames = 0;
+  int smooth = 0;
 };
 
 using Clock = std::chrono::steady_clock;
@@ -100,6 +102,8 @@ RunFn setup_stereo_run(CLI::App& sub) {
       ->capture_default_str();
   sub.add_option("--video", o->video, "write an annotated left video here");
   sub.add_option("-o,--output", o->output, "write the JSON lines here instead of stdout");
+  sub.add_option("--smooth", o->smooth,
+                 "also report each id's median distance and size over its last N frames (0: off)");
   sub.add_option("--max-frames", o->max_frames,
                  "stop after this many frames (cameras run until stopped)");
   return [o]() -> int {
@@ -226,6 +230,14 @@ RunFn setup_stereo_run(CLI::App& sub) {
     cv::VideoWriter writer;
     std::map<std::string, double> total_ms{{"capture", 0}, {"rectify", 0}, {"detect", 0},
                                            {"track", 0},   {"match", 0},   {"model", 0}};
+    std::optional<track::TrackValueSmoother> smooth_distance, smooth_width, smooth_height;
+    if (o->smooth > 0) {
+      track::SmootherOptions so;
+      so.window = o->smooth;
+      smooth_distance.emplace(so);
+      smooth_width.emplace(so);
+      smooth_height.emplace(so);
+    }
     std::vector<track::TrackedObject> carried;  // tracks of the last detection frame
     long frames = 0, matched_total = 0, unmatched_total = 0;
     const auto start = Clock::now();
@@ -353,6 +365,15 @@ RunFn setup_stereo_run(CLI::App& sub) {
             j["distance_mm"] = std::round(e->distance_mm * 10) / 10;
             j["width_mm"] = std::round(e->width_mm * 10) / 10;
             j["height_mm"] = std::round(e->height_mm * 10) / 10;
+            if (smooth_distance && obj.id >= 0) {
+              const int f = int(frames);
+              j["distance_smoothed_mm"] =
+                  std::round(*smooth_distance->update(obj.id, f, e->distance_mm) * 10) / 10;
+              j["width_smoothed_mm"] =
+                  std::round(*smooth_width->update(obj.id, f, e->width_mm) * 10) / 10;
+              j["height_smoothed_mm"] =
+                  std::round(*smooth_height->update(obj.id, f, e->height_mm) * 10) / 10;
+            }
             label += " " + fixed(e->distance_mm / 10, 0) + "cm " + fixed(e->width_mm / 10, 0) +
                      "x" + fixed(e->height_mm / 10, 0);
           } else {
@@ -365,6 +386,11 @@ RunFn setup_stereo_run(CLI::App& sub) {
         }
         labels.push_back(label);
         line["objects"].push_back(j);
+      }
+      if (smooth_distance) {
+        smooth_distance->forget_stale(int(frames));
+        smooth_width->forget_stale(int(frames));
+        smooth_height->forget_stale(int(frames));
       }
       total_ms["model"] += ms_since(t);
       out << line.dump() << "\n";
