@@ -3,6 +3,8 @@
 #include "exit_codes.h"
 
 #include "camruler/detect/yolo_detector.h"
+#include "camruler/io/plane_calibration_io.h"
+#include "camruler/server/locate_service.h"
 #include "camruler/server/measure_service.h"
 #include "camruler/server/web_server.h"
 
@@ -21,6 +23,7 @@ struct ServeArgs {
   std::string host = "127.0.0.1";
   int port = 8080;
   std::string model;
+  std::string plane_file;
   double max_upload_mb = 50;
   int workers = 0;
   int queue = 8;
@@ -34,6 +37,9 @@ RunFn setup_serve(CLI::App& sub) {
                  "phones on the same network in)");
   sub.add_option("--port,-p", args->port, "TCP port (default 8080; 0: any free port)");
   sub.add_option("--model", args->model, "YOLO ONNX model for object detection (optional)");
+  sub.add_option("--plane", args->plane_file,
+                 "Work-plane calibration (from `camruler plane calibrate`): enables POST "
+                 "/api/locate");
   sub.add_option("--max-upload-mb", args->max_upload_mb,
                  "Largest accepted upload in MB (default 50)");
   sub.add_option("--workers", args->workers,
@@ -82,9 +88,20 @@ RunFn setup_serve(CLI::App& sub) {
     }
     server::ServerHandlers handlers;
     handlers.measure = server::make_measure_handler({.detector = detector.get()});
+    if (!args->plane_file.empty()) {
+      auto read = io::read_plane_calibration(args->plane_file);
+      if (auto* error = std::get_if<std::string>(&read)) {
+        std::cerr << "camruler serve: " << *error << ".\n";
+        return kExitInput;
+      }
+      server::LocateServiceOptions locate;
+      locate.calibration = std::get<plane::PlaneCalibration>(std::move(read));
+      locate.detector = detector.get();
+      handlers.locate = server::make_locate_handler(std::move(locate));
+    }
     handlers.locate_unavailable =
-        "Locating objects on a calibrated work plane is not available in the web API yet; use "
-        "the camruler command line for it.";
+        "No work-plane calibration is loaded: start the server with --plane FILE (made by "
+        "`camruler plane calibrate`) to locate objects.";
 
     // Ctrl-C and SIGTERM are taken by a thread that waits for them (sigwait), so that stopping
     // the server happens in ordinary code, not in a signal handler. They are blocked before any

@@ -4,7 +4,8 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CPPHTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
-camruler_module(server DEPS camruler::io camruler::measure PkgConfig::CPPHTTPLIB Threads::Threads)
+camruler_module(server DEPS camruler::io camruler::measure camruler::plane PkgConfig::CPPHTTPLIB
+                        Threads::Threads)
 
 # The web app's files are compiled into the library (web_assets_data.cpp, generated at build time
 # from web/), so the server never reads a path on disk and editing a file rebuilds the table.

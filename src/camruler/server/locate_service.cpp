@@ -1,0 +1,102 @@
+#include "camruler/server/locate_service.h"
+
+#include "camruler/detect/detector.h"
+#include "camruler/io/image_loader.h"
+#include "camruler/io/locate_json.h"
+#include "camruler/plane/locate.h"
+
+#include <memory>
+#include <mutex>
+
+namespace camruler::server {
+namespace {
+
+ApiReply bad_field(const std::string& field, const std::string& why) {
+  return api_error(400, "bad_field", "The field '" + field + "' " + why);
+}
+
+}  // namespace
+
+UploadHandler make_locate_handler(LocateServiceOptions options) {
+  auto shared = std::make_shared<LocateServiceOptions>(std::move(options));
+  auto detector_mutex = std::make_shared<std::mutex>();
+  return [shared, detector_mutex](const Upload& upload) -> ApiReply {
+    const LocateServiceOptions& o = *shared;
+    plane::LocateOptions locate;
+    std::string detector_choice = "auto";
+    for (const auto& [key, value] : upload.fields) {
+      if (key == "k") {
+        int k = 0;
+        try {
+          size_t used = 0;
+          k = std::stoi(value, &used);
+          if (used != value.size()) k = 0;
+        } catch (const std::exception&) {
+          k = 0;
+        }
+        if (k < 1 || k > 10000) return bad_field(key, "must be a whole number from 1 to 10000.");
+        locate.k = k;
+      } else if (key == "anchor") {
+        if (value == "top")
+          locate.anchor = plane::CorrectionAnchor::kTopFace;
+        else if (value == "half")
+          locate.anchor = plane::CorrectionAnchor::kSilhouetteHalf;
+        else
+          return bad_field(key, "must be top or half.");
+      } else if (key == "cuboid") {
+        if (value != "true" && value != "false") return bad_field(key, "must be true or false.");
+        locate.fit_cuboid = value == "true";
+      } else if (key == "detector") {
+        if (value != "auto" && value != "none" && value != "model")
+          return bad_field(key, "must be auto, none or model.");
+        detector_choice = value;
+      } else {
+        return api_error(
+            400, "bad_field",
+            "Unknown field '" + key + "'; accepted: image, k, anchor, cuboid, detector.");
+      }
+    }
+    if (detector_choice == "model" && !o.detector)
+      return api_error(400, "no_model",
+                       "No detection model is loaded; start the server with --model FILE or use "
+                       "detector=none.");
+    const bool use_detector = o.detector && detector_choice != "none";
+
+    io::LoadOptions load;
+    load.max_megapixels = o.max_megapixels;
+    auto decoded = io::decode_image(std::vector<uint8_t>(upload.bytes.begin(), upload.bytes.end()),
+                                    upload.name, load);
+    if (auto* error = std::get_if<io::LoadError>(&decoded)) {
+      const int status = error->kind == io::LoadErrorKind::kTooLarge     ? 413
+                         : error->kind == io::LoadErrorKind::kNotAnImage ? 415
+                                                                         : 400;
+      return api_error(status, status == 415 ? "unsupported_media_type" : "bad_image",
+                       error->message);
+    }
+    const cv::Mat& bgr = std::get<cv::Mat>(decoded);
+    const cv::Size expected = o.calibration.image_size;
+    if (bgr.size() != expected)
+      return api_error(422, "size_mismatch",
+                       "The work plane was calibrated on " + std::to_string(expected.width) + "x" +
+                           std::to_string(expected.height) + " photos, but this one is " +
+                           std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows) +
+                           "; use the calibrated camera at the same resolution.");
+    std::vector<detect::Detection> detections;
+    if (use_detector) {
+      std::lock_guard lock(*detector_mutex);
+      detections = o.detector->detect(bgr);
+    }
+    const plane::LocateReport report =
+        plane::locate_objects(o.calibration, bgr, locate, use_detector ? &detections : nullptr);
+    if (!report.ok()) {
+      ApiReply reply = api_error(422, "locate_failed", report.reason);
+      reply.body["error"]["hint"] =
+          "Take the photo with the calibrated camera in the same place, the board in view and "
+          "the objects on it.";
+      return reply;
+    }
+    return {200, io::locate_report_to_json(report, o.calibration, upload.name)};
+  };
+}
+
+}  // namespace camruler::server
