@@ -132,19 +132,25 @@ std::optional<EdgeShift> refine_shift(const std::vector<cv::Point2d>& upper,
   const NearestIndex index(lower);
   EdgeShift best = initial;
   best.cost = std::numeric_limits<double>::infinity();
-  for (size_t c : candidates) {
+  // Every candidate is scored (the result is the exact minimum; ties go to the lower E_l index),
+  // but a sparse first pass finds a good bound so that most later sums stop early.
+  auto score = [&](size_t c) {
     const cv::Point2d shift = lower[c] - initial.start;
     double sum = 0;
     for (const cv::Point2d& p : upper) {
       sum += index.nearest(p + shift).second;
-      if (sum >= best.cost) break;  // cannot win any more
+      if (sum > best.cost) return;  // cannot win any more
     }
-    if (sum < best.cost) {
+    if (sum < best.cost || (sum == best.cost && c < best.end_index)) {
       best.end_index = c;
       best.end = lower[c];
       best.cost = sum;
     }
-  }
+  };
+  const size_t stride = 8;
+  for (size_t n = 0; n < candidates.size(); n += stride) score(candidates[n]);
+  for (size_t n = 0; n < candidates.size(); ++n)
+    if (n % stride != 0) score(candidates[n]);
   return best;
 }
 
