@@ -19,9 +19,12 @@ struct MinAreaRectangle {
 MinAreaRectangle min_area_rectangle(const std::vector<cv::Point2f>& hull) {
   struct Option {
     double area, length, width, angle;
+    bool long_edge;  // flush with a hull edge of at least a tenth of the perimeter
   };
   std::vector<Option> options;
   const size_t n = hull.size();
+  double perimeter = 0;
+  for (size_t i = 0; i < n; ++i) perimeter += cv::norm(hull[(i + 1) % n] - hull[i]);
   for (size_t i = 0; i < n; ++i) {
     const cv::Point2d e = cv::Point2d(hull[(i + 1) % n]) - cv::Point2d(hull[i]);
     const double len = std::hypot(e.x, e.y);
@@ -34,16 +37,23 @@ MinAreaRectangle min_area_rectangle(const std::vector<cv::Point2f>& hull) {
     }
     const double du = u1 - u0, dv = v1 - v0;
     const double angle = std::atan2(du >= dv ? u.y : v.y, du >= dv ? u.x : v.x) * 180.0 / CV_PI;
-    options.push_back(
-        {du * dv, std::max(du, dv), std::min(du, dv), std::fmod(angle + 360.0, 180.0)});
+    options.push_back({du * dv, std::max(du, dv), std::min(du, dv), std::fmod(angle + 360.0, 180.0),
+                       len >= 0.1 * perimeter});
   }
   MinAreaRectangle out;
   if (options.empty()) return out;
   double min_area = 1e300;
   for (const auto& o : options) min_area = std::min(min_area, o.area);
+  // Distinct near-minimal rectangles flush with long sides (a triangle's three; blur rounds its
+  // tips, which moves their areas by a few percent) go to the longest; otherwise, near-ties
+  // within 1 % (noise on one flat side) do.
   const Option* best = nullptr;
   for (const auto& o : options)
-    if (o.area <= min_area * 1.01 + 1e-12 && (!best || o.length > best->length + 1e-9)) best = &o;
+    if (o.long_edge && o.area <= min_area * 1.06 && (!best || o.length > best->length + 1e-9))
+      best = &o;
+  if (!best)
+    for (const auto& o : options)
+      if (o.area <= min_area * 1.01 + 1e-12 && (!best || o.length > best->length + 1e-9)) best = &o;
   out.length = best->length;
   out.width = best->width;
   out.angle_deg = best->angle;
