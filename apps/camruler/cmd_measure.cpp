@@ -144,11 +144,6 @@ RunFn setup_measure(CLI::App& sub) {
           << "camruler measure: --object-height must be 0..2000 mm and --focal-px positive.\n";
       return kExitUsage;
     }
-    if (ref->is_disc()) {
-      std::cerr << "camruler measure: disc references are not supported yet; use a sheet (a4, "
-                   "letter, card, WxH).\n";
-      return kExitUsage;
-    }
     measure::MeasureOptions options;
     options.reference = *ref;
     options.method =

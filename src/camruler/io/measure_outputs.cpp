@@ -2,6 +2,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 
@@ -54,14 +55,30 @@ std::string measure_csv_rows(const measure::MeasureReport& report, LengthUnit un
 
 std::string measure_svg(const measure::MeasureReport& report) {
   const double w = report.reference.short_mm, h = report.reference.long_mm, m = 40;
+  // A disc's frame is the whole image scaled to mm (objects lie around the coin, not on it):
+  // frame the outlines and the disc instead of a w x h sheet.
+  double x0 = 0, y0 = 0, x1 = w, y1 = h;
+  cv::Point2d c;  // disc centre, mm
+  if (report.sheet && report.sheet->is_disc) {
+    c = report.sheet->sheet_from_image(report.sheet->disc_center_in_image);
+    x0 = c.x - w / 2, y0 = c.y - w / 2, x1 = c.x + w / 2, y1 = c.y + w / 2;
+    for (const auto& o : report.objects)
+      for (const auto& p : o.outline_in_sheet)
+        x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x),
+        y1 = std::max(y1, p.y);
+  }
   std::ostringstream s;
   s << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-    << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << fmt(w + 2 * m) << "mm\" height=\""
-    << fmt(h + 2 * m) << "mm\" viewBox=\"" << fmt(-m) << ' ' << fmt(-m) << ' ' << fmt(w + 2 * m)
-    << ' ' << fmt(h + 2 * m) << "\">\n"
-    << "  <!-- camruler outlines in the reference sheet's frame; 1 unit = 1 mm -->\n"
-    << "  <rect id=\"reference\" x=\"0\" y=\"0\" width=\"" << fmt(w) << "\" height=\"" << fmt(h)
-    << "\" fill=\"none\" stroke=\"#999\" stroke-width=\"0.3\" stroke-dasharray=\"2 2\"/>\n";
+    << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << fmt(x1 - x0 + 2 * m)
+    << "mm\" height=\"" << fmt(y1 - y0 + 2 * m) << "mm\" viewBox=\"" << fmt(x0 - m) << ' '
+    << fmt(y0 - m) << ' ' << fmt(x1 - x0 + 2 * m) << ' ' << fmt(y1 - y0 + 2 * m) << "\">\n"
+    << "  <!-- camruler outlines in the reference sheet's frame; 1 unit = 1 mm -->\n";
+  if (report.sheet && report.sheet->is_disc)
+    s << "  <circle id=\"reference\" cx=\"" << fmt(c.x) << "\" cy=\"" << fmt(c.y) << "\" r=\""
+      << fmt(w / 2) << "\" fill=\"none\" stroke=\"#999\" stroke-width=\"0.3\"/>\n";
+  else
+    s << "  <rect id=\"reference\" x=\"0\" y=\"0\" width=\"" << fmt(w) << "\" height=\"" << fmt(h)
+      << "\" fill=\"none\" stroke=\"#999\" stroke-width=\"0.3\" stroke-dasharray=\"2 2\"/>\n";
   for (const auto& o : report.objects) {
     s << "  <path id=\"object-" << o.id
       << "\" fill=\"none\" stroke=\"#000\" stroke-width=\"0.2\" d=\"";

@@ -1,6 +1,7 @@
 #include "camruler/measure/measure_pipeline.h"
 
 #include "camruler/core/camera_from_homography.h"
+#include "camruler/measure/disc_reference.h"
 #include "camruler/measure/footprint_correction.h"
 #include "camruler/measure/object_segmenter.h"
 
@@ -82,11 +83,7 @@ MeasureReport measure_image(const cv::Mat& bgr, const MeasureOptions& options) {
     report.message = "the image is empty or not a 3-channel colour image";
     return report;
   }
-  if (options.reference.is_disc()) {
-    report.failure = MeasureFailure::kNoReference;
-    report.message = "disc references are measured by measure_with_disc()";
-    return report;
-  }
+  if (options.reference.is_disc()) return measure_with_disc(bgr, options);  // scale only
   SheetDetectorOptions sheet_options;
   sheet_options.reference = options.reference;
   sheet_options.min_confidence = options.min_confidence;

@@ -1,0 +1,378 @@
+#include "camruler/measure/disc_reference.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <optional>
+
+namespace camruler::measure {
+namespace {
+
+constexpr int kCoarseMaxSide = 1200;  // the blob search runs on a copy at most this large
+constexpr double kMinTableDelta = 8;  // Lab units: weaker differences are table texture
+
+// The table's colour as a smooth function of position: a quadratic per Lab channel, fitted
+// robustly (objects and the coin are outliers), so light gradients and a flash hot spot do not
+// turn the whole table into foreground as a single border colour would.
+cv::Mat table_model(const cv::Mat& lab) {
+  cv::Mat grid;
+  cv::resize(lab, grid, cv::Size(64, 48), 0, 0, cv::INTER_AREA);
+  const int n = grid.rows * grid.cols;
+  cv::Mat A(n, 6, CV_64F), B(n, 3, CV_64F);
+  for (int y = 0; y < grid.rows; ++y)
+    for (int x = 0; x < grid.cols; ++x) {
+      const double u = (x + 0.5) / grid.cols - 0.5, v = (y + 0.5) / grid.rows - 0.5;
+      const int i = y * grid.cols + x;
+      const double row[6] = {1, u, v, u * u, u * v, v * v};
+      for (int k = 0; k < 6; ++k) A.at<double>(i, k) = row[k];
+      const cv::Vec3f c = grid.at<cv::Vec3f>(y, x);
+      for (int k = 0; k < 3; ++k) B.at<double>(i, k) = c[k];
+    }
+  std::vector<double> weight(n, 1.0);
+  cv::Mat coef;
+  for (int iter = 0; iter < 4; ++iter) {
+    cv::Mat Aw = A.clone(), Bw = B.clone();
+    for (int i = 0; i < n; ++i) {
+      Aw.row(i) *= weight[i];
+      Bw.row(i) *= weight[i];
+    }
+    cv::solve(Aw, Bw, coef, cv::DECOMP_SVD);
+    const cv::Mat residual = A * coef - B;
+    std::vector<double> r(n);
+    for (int i = 0; i < n; ++i) r[i] = cv::norm(residual.row(i));
+    std::vector<double> sorted = r;
+    std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
+    const double cut = std::max(3.0, 2.5 * sorted[n / 2]);
+    for (int i = 0; i < n; ++i) weight[i] = r[i] <= cut ? 1.0 : 0.0;
+  }
+  cv::Mat model(lab.size(), CV_32FC3);
+  for (int y = 0; y < lab.rows; ++y) {
+    auto* out = model.ptr<cv::Vec3f>(y);
+    const double v = (y + 0.5) / lab.rows - 0.5;
+    for (int x = 0; x < lab.cols; ++x) {
+      const double u = (x + 0.5) / lab.cols - 0.5;
+      const double row[6] = {1, u, v, u * u, u * v, v * v};
+      for (int k = 0; k < 3; ++k) {
+        double s = 0;
+        for (int j = 0; j < 6; ++j) s += row[j] * coef.at<double>(j, k);
+        out[x][k] = float(s);
+      }
+    }
+  }
+  return model;
+}
+
+// Coarse foreground blobs (outer contours, coarse pixel coordinates).
+std::vector<std::vector<cv::Point>> coarse_blobs(const cv::Mat& small_bgr, cv::Mat* mask_out) {
+  cv::Mat f, lab;
+  small_bgr.convertTo(f, CV_32FC3, 1.0 / 255);
+  cv::cvtColor(f, lab, cv::COLOR_BGR2Lab);
+  cv::GaussianBlur(lab, lab, cv::Size(0, 0), 1.5);
+  const cv::Mat model = table_model(lab);
+  cv::Mat diff = lab - model, d;
+  std::vector<cv::Mat> ch;
+  cv::split(diff, ch);
+  cv::sqrt(ch[0].mul(ch[0]) + ch[1].mul(ch[1]) + ch[2].mul(ch[2]), d);
+  cv::Mat d8;
+  d.convertTo(d8, CV_8U, 2.0);  // 0.5 Lab unit per level
+  // Threshold from the table's own spread (median + 5 robust sigmas of the distance), not Otsu:
+  // a bright coin dominates the histogram and Otsu would split it from everything else, dark
+  // objects on a dark table included.
+  std::vector<uint8_t> values(d8.begin<uint8_t>(), d8.end<uint8_t>());
+  const size_t mid = values.size() / 2;
+  std::nth_element(values.begin(), values.begin() + mid, values.end());
+  const double median = values[mid];
+  for (auto& v : values) v = uint8_t(std::min(255.0, std::abs(v - median)));
+  std::nth_element(values.begin(), values.begin() + mid, values.end());
+  const double sigma = 1.4826 * values[mid];
+  cv::Mat mask;
+  cv::threshold(d8, mask, std::max(median + 5 * sigma, 2 * kMinTableDelta), 255, cv::THRESH_BINARY);
+  // The opening keeps only the blobs' cores: it removes thin lines (board seams, grain) that
+  // would join blobs into one, and it eats the tips of acute corners, which the fine pass
+  // recovers (it looks kTipReachPx beyond the core).
+  const cv::Mat k5 = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5));
+  const cv::Mat k9 = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(9, 9));
+  cv::morphologyEx(mask, mask, cv::MORPH_OPEN, k9);
+  cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, k5);
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  const double min_area = std::max(40.0, 2e-4 * small_bgr.total());
+  std::vector<std::vector<cv::Point>> kept;
+  for (auto& c : contours)
+    if (cv::contourArea(c) >= min_area) kept.push_back(std::move(c));
+  mask.setTo(0);
+  cv::drawContours(mask, kept, -1, cv::Scalar(255), cv::FILLED);
+  *mask_out = mask;
+  return kept;
+}
+
+float sample(const cv::Mat& f32, double x, double y) {
+  const int x0 = std::clamp(int(std::floor(x)), 0, f32.cols - 2),
+            y0 = std::clamp(int(std::floor(y)), 0, f32.rows - 2);
+  const double fx = std::clamp(x - x0, 0.0, 1.0), fy = std::clamp(y - y0, 0.0, 1.0);
+  const float* r0 = f32.ptr<float>(y0);
+  const float* r1 = f32.ptr<float>(y0 + 1);
+  return float((1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x0 + 1]) +
+               fy * ((1 - fx) * r1[x0] + fx * r1[x0 + 1]));
+}
+
+// Sub-pixel outline of the largest blob of `level > 0.5`: each boundary pixel moves along its
+// outward normal to the interpolated 0.5 crossing, then a short moving average removes the
+// scatter of the crossings.
+std::vector<cv::Point2d> subpixel_outline(const cv::Mat& mask, const cv::Mat& level) {
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  if (contours.empty() || level.cols < 2 || level.rows < 2) return {};
+  const auto& c = *std::max_element(
+      contours.begin(), contours.end(),
+      [](const auto& a, const auto& b) { return cv::contourArea(a) < cv::contourArea(b); });
+  const int n = int(c.size());
+  if (n < 8) return {};
+  const double orientation = cv::contourArea(c, true) > 0 ? 1.0 : -1.0;
+  std::vector<cv::Point2d> out;
+  out.reserve(n);
+  for (int i = 0; i < n; ++i) {
+    const cv::Point2d prev(c[(i - 3 + n) % n]), next(c[(i + 3) % n]), p(c[i]);
+    const cv::Point2d t = next - prev;
+    const double len = std::hypot(t.x, t.y);
+    if (len == 0) {
+      out.push_back(p);
+      continue;
+    }
+    const cv::Point2d normal = orientation * cv::Point2d(t.y, -t.x) / len;
+    double s_cross = 0.5, s_prev = -1.0;
+    float v_prev = sample(level, p.x + s_prev * normal.x, p.y + s_prev * normal.y);
+    for (double s = -0.75; s <= 1.75; s += 0.25) {
+      const float v = sample(level, p.x + s * normal.x, p.y + s * normal.y);
+      if (v_prev >= 0.5f && v < 0.5f) {
+        s_cross = s_prev + (v_prev - 0.5) / std::max(1e-6f, v_prev - v) * (s - s_prev);
+        break;
+      }
+      s_prev = s;
+      v_prev = v;
+    }
+    out.push_back(p + s_cross * normal);
+  }
+  std::vector<cv::Point2d> smooth(out.size());
+  const int half = n >= 20 ? 2 : 0;
+  for (int i = 0; i < n; ++i) {
+    cv::Point2d sum(0, 0);
+    for (int k = -half; k <= half; ++k) sum += out[(i + k + n) % n];
+    smooth[i] = sum / double(2 * half + 1);
+  }
+  return smooth;
+}
+
+struct Blob {
+  std::vector<cv::Point2d> outline_px;  // full-resolution image px
+  RoundnessScore roundness;
+  cv::RotatedRect ellipse;
+  bool touches_border = false;
+  double edge_contrast = 0;  // |object - table| colour difference, 0..255 units
+};
+
+// Refines a coarse blob at full resolution: threshold halfway between the blob's own colour and
+// the table just around it, along the line between the two colours (linear in the blend that
+// blur makes, so the 0.5 crossing is the true edge).
+std::optional<Blob> refine_blob(const cv::Mat& bgr, const cv::Mat& full_mask,
+                                const std::vector<cv::Point>& coarse, double coarse_scale) {
+  std::vector<cv::Point> scaled;
+  scaled.reserve(coarse.size());
+  for (const auto& p : coarse)
+    scaled.emplace_back(int(std::lround((p.x + 0.5) / coarse_scale - 0.5)),
+                        int(std::lround((p.y + 0.5) / coarse_scale - 0.5)));
+  const cv::Rect box = cv::boundingRect(scaled);
+  const int k = std::max(3, int(std::ceil(2.0 / coarse_scale)) + 2);
+  // A 25 degree tip loses 4.5 / sin(12.5 deg) coarse px to the 9 x 9 opening.
+  const int reach = int(std::ceil(4.5 / coarse_scale / std::sin(12.5 * CV_PI / 180))) + 4;
+  const int g = reach + 3 * k + 2;
+  const cv::Rect roi = cv::Rect(box.x - g, box.y - g, box.width + 2 * g, box.height + 2 * g) &
+                       cv::Rect({}, bgr.size());
+  if (roi.width < 8 || roi.height < 8) return std::nullopt;
+  cv::Mat mask = cv::Mat::zeros(roi.size(), CV_8U);
+  cv::drawContours(mask, std::vector<std::vector<cv::Point>>{scaled}, 0, cv::Scalar(255),
+                   cv::FILLED, cv::LINE_8, cv::noArray(), INT_MAX, -roi.tl());
+  const auto disk = [](int r) {
+    return cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1));
+  };
+  cv::Mat inner, near, far;
+  cv::erode(mask, inner, disk(k));
+  cv::dilate(mask, near, disk(reach));
+  cv::dilate(mask, far, disk(reach + 3 * k));
+  cv::Mat ring = far & ~near & ~full_mask(roi);
+  if (cv::countNonZero(inner) < 10 || cv::countNonZero(ring) < 10) return std::nullopt;
+  cv::Mat patch;
+  bgr(roi).convertTo(patch, CV_32FC3);
+  const cv::Scalar obj = cv::mean(patch, inner), table = cv::mean(patch, ring);
+  const cv::Vec3f o{float(obj[0]), float(obj[1]), float(obj[2])};
+  const cv::Vec3f t{float(table[0]), float(table[1]), float(table[2])};
+  const cv::Vec3f dir = o - t;
+  const float dd = dir.dot(dir);
+  if (dd < 100) return std::nullopt;  // less than 10 levels apart: no reliable edge
+  cv::Mat level(roi.size(), CV_32F);
+  for (int y = 0; y < roi.height; ++y) {
+    const auto* in = patch.ptr<cv::Vec3f>(y);
+    auto* out = level.ptr<float>(y);
+    for (int x = 0; x < roi.width; ++x) out[x] = (in[x] - t).dot(dir) / dd;
+  }
+  cv::Mat fine = (level > 0.5f) & near;
+  Blob blob;
+  blob.outline_px = subpixel_outline(fine, level);
+  if (blob.outline_px.size() < 8) return std::nullopt;
+  for (auto& p : blob.outline_px) p += cv::Point2d(roi.tl());
+  const cv::Rect2d b =
+      cv::boundingRect(std::vector<cv::Point2f>(blob.outline_px.begin(), blob.outline_px.end()));
+  blob.touches_border =
+      b.x <= 1 || b.y <= 1 || b.br().x >= bgr.cols - 2 || b.br().y >= bgr.rows - 2;
+  blob.roundness = score_roundness(blob.outline_px);
+  std::vector<cv::Point2f> pf(blob.outline_px.begin(), blob.outline_px.end());
+  blob.ellipse = cv::fitEllipse(pf);
+  blob.edge_contrast = std::sqrt(double(dd));
+  return blob;
+}
+
+double polygon_area(const std::vector<cv::Point2d>& p) {
+  double a = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    const auto& u = p[i];
+    const auto& v = p[(i + 1) % p.size()];
+    a += u.x * v.y - v.x * u.y;
+  }
+  return std::abs(a) / 2;
+}
+
+}  // namespace
+
+RoundnessScore score_roundness(const std::vector<cv::Point2d>& outline_px) {
+  RoundnessScore s;
+  if (outline_px.size() < 8) return s;
+  std::vector<cv::Point2f> pf(outline_px.begin(), outline_px.end());
+  const cv::RotatedRect e = cv::fitEllipse(pf);
+  const double a = e.size.width / 2, b = e.size.height / 2;
+  if (!(a > 0 && b > 0)) return s;
+  const double ang = e.angle * CV_PI / 180, c = std::cos(ang), sn = std::sin(ang);
+  double sum2 = 0;
+  for (const auto& p : outline_px) {
+    const double dx = p.x - e.center.x, dy = p.y - e.center.y;
+    const double u = c * dx + sn * dy, v = -sn * dx + c * dy;
+    const double r = std::sqrt(u * u / (a * a) + v * v / (b * b)) - 1;
+    sum2 += r * r;
+  }
+  s.ellipse_residual = std::sqrt(sum2 / outline_px.size());
+  s.fill_ratio = polygon_area(outline_px) / (CV_PI * a * b);
+  s.axis_ratio = std::min(a, b) / std::max(a, b);
+  // A disc seen up to ~25 degrees off square passes; regular octagons (residual ~0.025) and the
+  // synthetic ellipses (axis ratio <= 0.85) do not.
+  s.passes_circle_gate =
+      s.ellipse_residual <= 0.015 && std::abs(1 - s.fill_ratio) <= 0.03 && s.axis_ratio >= 0.9;
+  s.circularity = std::clamp(
+      1 - 10 * s.ellipse_residual - 3 * std::abs(1 - s.fill_ratio) - (1 - s.axis_ratio), 0.0, 1.0);
+  return s;
+}
+
+MeasureReport measure_with_disc(const cv::Mat& bgr, const MeasureOptions& options) {
+  MeasureReport report;
+  report.method = options.method;
+  report.reference = options.reference;
+  report.image_size = bgr.size();
+  if (bgr.empty() || bgr.type() != CV_8UC3 || !options.reference.is_disc()) {
+    report.failure = MeasureFailure::kInvalidOptions;
+    report.message = "the image is empty or not a colour image, or the reference is not a disc";
+    return report;
+  }
+  report.notes.push_back(
+      "disc reference: scale only, no perspective correction; hold the camera square to the "
+      "table");
+  const double coarse_scale = std::min(1.0, double(kCoarseMaxSide) / std::max(bgr.cols, bgr.rows));
+  cv::Mat small;
+  if (coarse_scale < 1)
+    cv::resize(bgr, small, cv::Size(), coarse_scale, coarse_scale, cv::INTER_AREA);
+  else
+    small = bgr;
+  cv::Mat coarse_mask, full_mask;
+  const auto contours = coarse_blobs(small, &coarse_mask);
+  cv::resize(coarse_mask, full_mask, bgr.size(), 0, 0, cv::INTER_NEAREST);
+  std::vector<Blob> blobs;
+  for (const auto& c : contours)
+    if (auto b = refine_blob(bgr, full_mask, c, coarse_scale)) blobs.push_back(std::move(*b));
+
+  // The reference: circle-gate passers of plausible size, not cut off by the image edge.
+  const double max_diameter = 0.9 * std::min(bgr.cols, bgr.rows);
+  std::vector<size_t> round;
+  for (size_t i = 0; i < blobs.size(); ++i) {
+    const double major = std::max(blobs[i].ellipse.size.width, blobs[i].ellipse.size.height);
+    if (blobs[i].roundness.passes_circle_gate && !blobs[i].touches_border && major >= 16 &&
+        major <= max_diameter)
+      round.push_back(i);
+  }
+  if (round.empty()) {
+    report.failure = MeasureFailure::kNoReference;
+    report.message =
+        "no disc (coin) found: put it flat on a plain table, fully in view and apart "
+        "from the objects";
+    return report;
+  }
+  size_t ref = round[0];
+  for (size_t i : round)
+    if (blobs[i].ellipse.center.x < blobs[ref].ellipse.center.x) ref = i;
+  if (round.size() > 1)
+    report.notes.push_back(
+        std::to_string(round.size()) +
+        " round blobs look like the disc: the leftmost was taken as the reference (the "
+        "tutorial's convention); keep the coin leftmost");
+  const Blob& disc = blobs[ref];
+  const double major_px = std::max(disc.ellipse.size.width, disc.ellipse.size.height);
+  const double scale = options.reference.short_mm / major_px;  // mm per px
+  const double radius = major_px / 2;
+  const cv::Point2d centre(disc.ellipse.center);
+
+  SheetDetection det;
+  det.is_disc = true;
+  det.disc_center_in_image = centre;
+  det.disc_radius_px = radius;
+  det.corners_in_image = {
+      centre + cv::Point2d(-radius, -radius), centre + cv::Point2d(radius, -radius),
+      centre + cv::Point2d(radius, radius), centre + cv::Point2d(-radius, radius)};
+  det.sheet_from_image = PlaneHomography(cv::Matx33d(scale, 0, 0, 0, scale, 0, 0, 0, 1));
+  det.confidence = disc.roundness.circularity;
+  det.edge_rms_px = disc.roundness.ellipse_residual * radius;
+  det.edge_inlier_fraction = 1.0;
+  report.sheet = det;
+  report.mm_per_px_at_center = scale;
+  if (det.confidence < options.min_confidence) {
+    report.failure = MeasureFailure::kLowConfidence;
+    report.message = "the disc found is not round enough (confidence below the gate)";
+    return report;
+  }
+
+  for (size_t i = 0; i < blobs.size(); ++i) {
+    if (i == ref) continue;
+    const Blob& b = blobs[i];
+    ObjectMeasurement o;
+    o.contour_in_image = b.outline_px;
+    for (const auto& p : b.outline_px) o.outline_in_sheet.push_back(p * scale);
+    o.metrics = compute_shape_metrics(o.outline_in_sheet);
+    if (o.metrics.area_mm2 < options.min_object_area_mm2) continue;
+    std::vector<cv::Point2f> pf(b.outline_px.begin(), b.outline_px.end());
+    o.bbox_in_image = cv::boundingRect(pf);
+    o.center_in_sheet = o.metrics.centroid_mm;
+    o.center_in_image = o.center_in_sheet / scale;
+    o.touches_image_border = b.touches_border;
+    // Edge localisation (a third of a pixel each side) and the scale error from the disc's rim.
+    const double edge = 0.33 * scale * std::sqrt(2.0);
+    const double scale_rel = std::max(det.edge_rms_px, 0.15) * std::sqrt(2.0) / major_px;
+    const double s = scale_rel * o.metrics.length_mm;
+    o.uncertainty_mm = std::sqrt(edge * edge + s * s);
+    report.objects.push_back(std::move(o));
+  }
+  std::sort(report.objects.begin(), report.objects.end(), [](const auto& a, const auto& b) {
+    const int ba = int(a.center_in_sheet.y / 20), bb = int(b.center_in_sheet.y / 20);
+    return ba != bb ? ba < bb : a.center_in_sheet.x < b.center_in_sheet.x;
+  });
+  for (size_t i = 0; i < report.objects.size(); ++i) report.objects[i].id = int(i) + 1;
+  return report;
+}
+
+}  // namespace camruler::measure
