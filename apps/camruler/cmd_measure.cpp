@@ -2,6 +2,7 @@
 #include "command.h"
 #include "exit_codes.h"
 
+#include "camruler/detect/yolo_detector.h"
 #include "camruler/io/image_loader.h"
 #include "camruler/io/measure_json.h"
 #include "camruler/io/measure_outputs.h"
@@ -33,6 +34,9 @@ struct MeasureArgs {
   double min_confidence = 0.60;
   double object_height_mm = 0;
   double focal_px = 0;
+  std::string model_path;
+  std::string detector = "auto";
+  int imgsz = 0;
 };
 
 struct Outcome {
@@ -81,6 +85,7 @@ void print_table(const std::string& name, const measure::MeasureReport& r, Lengt
   for (const auto& o : r.objects) {
     const auto& m = o.metrics;
     std::string flags;
+    if (o.label != "object") flags += o.label + " ";
     if (o.has_height) flags += o.height_corrected ? "height-corrected " : "has-height ";
     if (o.overhangs_sheet) flags += "overhangs ";
     if (o.touches_image_border) flags += "cut-off ";
@@ -112,6 +117,12 @@ RunFn setup_measure(CLI::App& sub) {
                  "Reference confidence gate, 0..1 (default 0.60)");
   sub.add_option("--object-height", args->object_height_mm,
                  "Height of the objects in mm: corrects their footprint for perspective");
+  sub.add_option(
+      "--model", args->model_path,
+      "YOLOv8/YOLO11 detect ONNX export: labels objects and finds those beside the sheet");
+  sub.add_option("--detector", args->detector, "auto (yolo when --model is given), yolo or none");
+  sub.add_option("--imgsz", args->imgsz,
+                 "Detector input size, a multiple of 32 (default: the model's)");
   sub.add_option("--focal-px", args->focal_px,
                  "Focal length in pixels, if known (for --object-height)");
   return [args]() -> int {
@@ -152,6 +163,36 @@ RunFn setup_measure(CLI::App& sub) {
     if (args->object_height_mm > 0) options.object_height_mm = args->object_height_mm;
     if (args->focal_px > 0) options.focal_px = args->focal_px;
 
+    const bool use_model =
+        args->detector == "yolo" || (args->detector == "auto" && !args->model_path.empty());
+    if (args->detector != "auto" && args->detector != "yolo" && args->detector != "none") {
+      std::cerr << "camruler measure: unknown detector '" << args->detector
+                << "': use yolo or none.\n";
+      return kExitUsage;
+    }
+    if (use_model && args->model_path.empty()) {
+      std::cerr
+          << "camruler measure: --detector yolo needs --model FILE (a YOLO detect ONNX export).\n";
+      return kExitUsage;
+    }
+    // One detector per worker: a network is not safe to share between threads.
+    std::vector<std::unique_ptr<detect::YoloDetector>> detectors;
+    if (use_model) {
+      detect::YoloOptions yolo;
+      yolo.model_path = args->model_path;
+      yolo.input_size = args->imgsz;
+      for (const auto& name : options.reference_class_names)
+        yolo.class_conf[name] = float(args->min_confidence);
+      for (int t = 0; t < std::max(1, std::min<int>(args->jobs, int(args->images.size()))); ++t) {
+        std::string error;
+        auto d = detect::YoloDetector::create(yolo, &error);
+        if (!d) {
+          std::cerr << "camruler measure: " << error << ".\n";
+          return kExitModel;
+        }
+        detectors.push_back(std::move(d));
+      }
+    }
     const size_t n = args->images.size();
     std::vector<Outcome> outcomes(n);
     std::atomic<size_t> next{0}, done{0};
@@ -159,7 +200,9 @@ RunFn setup_measure(CLI::App& sub) {
     const bool show_progress = n > 1 && isatty(STDERR_FILENO);
     const int jobs = int(std::min<size_t>(args->jobs, n));
     if (jobs > 1) cv::setNumThreads(1);  // parallel over images instead of inside each
-    auto worker = [&] {
+    auto worker = [&](int slot) {
+      measure::MeasureOptions local = options;
+      if (!detectors.empty()) local.detector = detectors[slot].get();
       for (size_t i; (i = next++) < n;) {
         Outcome& out = outcomes[i];
         auto loaded = io::load_image(args->images[i]);
@@ -168,7 +211,7 @@ RunFn setup_measure(CLI::App& sub) {
           out.error = e->message;
         } else {
           cv::Mat& image = std::get<cv::Mat>(loaded);
-          out.report = measure::measure_image(image, options);
+          out.report = measure::measure_image(image, local);
           out.exit_code = exit_code_for(out.report.failure);
           if (!out.report.ok()) out.error = args->images[i] + ": " + out.report.message;
           if (!args->annotate_path.empty()) out.image = std::move(image);
@@ -184,8 +227,8 @@ RunFn setup_measure(CLI::App& sub) {
       }
     };
     std::vector<std::thread> threads;
-    for (int t = 1; t < jobs; ++t) threads.emplace_back(worker);
-    worker();
+    for (int t = 1; t < jobs; ++t) threads.emplace_back(worker, t);
+    worker(0);
     for (auto& t : threads) t.join();
 
     int failures = 0, last_code = kExitOk;

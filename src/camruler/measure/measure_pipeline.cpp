@@ -1,6 +1,8 @@
 #include "camruler/measure/measure_pipeline.h"
 
 #include "camruler/core/camera_from_homography.h"
+#include "camruler/detect/detector.h"
+#include "camruler/measure/detector_regions.h"
 #include "camruler/measure/disc_reference.h"
 #include "camruler/measure/footprint_correction.h"
 #include "camruler/measure/object_segmenter.h"
@@ -126,7 +128,7 @@ MeasureReport measure_image(const cv::Mat& bgr, const MeasureOptions& options) {
     o.outline_in_sheet = s.outline_in_sheet;
     o.contour_in_image = to_image(s.outline_in_sheet, image_from_sheet);
     o.overhangs_sheet = s.overhangs_sheet;
-    o.has_height = s.shadow_fraction > 0.08 || s.shading_spread > 0.6;
+    o.has_height = s.shadow_fraction > 0.05 || s.shading_spread > 0.15;
     std::vector<cv::Point2f> cf(o.contour_in_image.begin(), o.contour_in_image.end());
     o.bbox_in_image = cv::boundingRect(cf);
     o.touches_image_border = o.bbox_in_image.x <= 1 || o.bbox_in_image.y <= 1 ||
@@ -146,6 +148,9 @@ MeasureReport measure_image(const cv::Mat& bgr, const MeasureOptions& options) {
     if (o.metrics.area_mm2 < options.min_object_area_mm2) continue;
     report.objects.push_back(std::move(o));
   }
+  // A detector labels the outlines it recognises and adds the objects beside the sheet.
+  if (options.detector)
+    apply_detections(bgr, options.detector->detect(bgr), options.reference_class_names, report);
   // Reading order on the sheet: top to bottom in 20 mm bands, then left to right.
   std::sort(report.objects.begin(), report.objects.end(), [](const auto& a, const auto& b) {
     const int ba = int(a.center_in_sheet.y / 20), bb = int(b.center_in_sheet.y / 20);
