@@ -11,10 +11,13 @@
 #include "camruler/synth/scene.h"
 
 #include <benchmark/benchmark.h>
+#include <opencv2/imgcodecs.hpp>
 
 namespace {
 
 using namespace camruler;
+
+const measure::MeasureOptions kDefaults;
 
 struct Photo {
   std::vector<uint8_t> jpeg;
@@ -64,24 +67,40 @@ void BM_Segmentation(benchmark::State& state) {
 
 void BM_MeasureImage(benchmark::State& state) {
   const Photo& p = photo();
-  for (auto _ : state) benchmark::DoNotOptimize(measure::measure_image(p.bgr, {}));
+  for (auto _ : state) benchmark::DoNotOptimize(measure::measure_image(p.bgr, kDefaults));
 }
 
 void BM_JsonOutput(benchmark::State& state) {
   const Photo& p = photo();
-  const auto report = measure::measure_image(p.bgr, {});
+  const auto report = measure::measure_image(p.bgr, kDefaults);
   for (auto _ : state)
     benchmark::DoNotOptimize(
         io::measure_report_to_json(report, LengthUnit::kMillimetre, "b").dump());
 }
 
-// What `camruler measure photo.jpg --json out.json` does after start-up: decode, measure, JSON.
+// What `camruler measure photo.jpg --json out.json` does after start-up: decode (half size, as
+// the CLI does above 8 megapixels), measure, map back to original pixels, JSON.
+void BM_EndToEndHalfDecode(benchmark::State& state) {
+  const Photo& p = photo();
+  size_t objects = 0;
+  for (auto _ : state) {
+    const cv::Mat image = cv::imdecode(p.jpeg, cv::IMREAD_REDUCED_COLOR_2);
+    auto report = measure::measure_image(image, kDefaults);
+    measure::scale_report_pixels(report, 2.0, cv::Size(image.cols * 2, image.rows * 2));
+    benchmark::DoNotOptimize(
+        io::measure_report_to_json(report, LengthUnit::kMillimetre, "b").dump());
+    objects = report.objects.size();
+  }
+  state.counters["objects"] = double(objects);
+}
+
+// The same at full resolution (`camruler measure --full-resolution`).
 void BM_EndToEnd(benchmark::State& state) {
   const Photo& p = photo();
   size_t objects = 0;
   for (auto _ : state) {
     auto image = io::decode_image(p.jpeg, "bench.jpg");
-    const auto report = measure::measure_image(std::get<cv::Mat>(image), {});
+    const auto report = measure::measure_image(std::get<cv::Mat>(image), kDefaults);
     benchmark::DoNotOptimize(
         io::measure_report_to_json(report, LengthUnit::kMillimetre, "b").dump());
     objects = report.objects.size();
@@ -94,6 +113,11 @@ BENCHMARK(BM_SheetDetection)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Segmentation)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_MeasureImage)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_JsonOutput)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_EndToEndHalfDecode)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
 BENCHMARK(BM_EndToEnd)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()

@@ -10,6 +10,7 @@
 
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <unistd.h>
 #include <atomic>
@@ -37,6 +38,7 @@ struct MeasureArgs {
   std::string model_path;
   std::string detector = "auto";
   int imgsz = 0;
+  bool full_resolution = false;
 };
 
 struct Outcome {
@@ -123,6 +125,8 @@ RunFn setup_measure(CLI::App& sub) {
   sub.add_option("--detector", args->detector, "auto (yolo when --model is given), yolo or none");
   sub.add_option("--imgsz", args->imgsz,
                  "Detector input size, a multiple of 32 (default: the model's)");
+  sub.add_flag("--full-resolution", args->full_resolution,
+               "Decode photos over 8 megapixels at full size (slower; default: half size)");
   sub.add_option("--focal-px", args->focal_px,
                  "Focal length in pixels, if known (for --object-height)");
   return [args]() -> int {
@@ -205,16 +209,30 @@ RunFn setup_measure(CLI::App& sub) {
       if (!detectors.empty()) local.detector = detectors[slot].get();
       for (size_t i; (i = next++) < n;) {
         Outcome& out = outcomes[i];
-        auto loaded = io::load_image(args->images[i]);
+        io::LoadOptions load_options;
+        if (!args->full_resolution) load_options.reduce_above_megapixels = 8.0;
+        auto loaded = io::load_image_reduced(args->images[i], load_options);
         if (auto* e = std::get_if<io::LoadError>(&loaded)) {
           out.exit_code = e->kind == io::LoadErrorKind::kNotFound ? kExitInput : kExitInput;
           out.error = e->message;
         } else {
-          cv::Mat& image = std::get<cv::Mat>(loaded);
+          io::LoadedImage& li = std::get<io::LoadedImage>(loaded);
+          cv::Mat& image = li.bgr;
           out.report = measure::measure_image(image, local);
+          measure::scale_report_pixels(out.report, li.reduction, li.original_size);
           out.exit_code = exit_code_for(out.report.failure);
           if (!out.report.ok()) out.error = args->images[i] + ": " + out.report.message;
-          if (!args->annotate_path.empty()) out.image = std::move(image);
+          if (li.reduction != 1)
+            out.report.notes.push_back(
+                "measured on the photo decoded at half size (over 8 megapixels); "
+                "--full-resolution uses every pixel");
+          if (!args->annotate_path.empty()) {
+            // Outlines are in original pixels: draw on an image of that size.
+            if (li.reduction != 1)
+              cv::resize(image, out.image, li.original_size, 0, 0, cv::INTER_LINEAR);
+            else
+              out.image = std::move(image);
+          }
         }
         const size_t d = ++done;
         if (show_progress) {

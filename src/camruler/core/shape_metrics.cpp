@@ -47,9 +47,16 @@ MinAreaRectangle min_area_rectangle(const std::vector<cv::Point2f>& hull) {
   // Distinct near-minimal rectangles flush with long sides (a triangle's three; blur rounds its
   // tips, which moves their areas by a few percent) go to the longest; otherwise, near-ties
   // within 1 % (noise on one flat side) do.
+  double hull_area = 0;
+  for (size_t i = 0; i < n; ++i)
+    hull_area += double(hull[i].x) * hull[(i + 1) % n].y - double(hull[(i + 1) % n].x) * hull[i].y;
+  hull_area = std::abs(hull_area) / 2;
+  // Only triangle-like shapes (half of their rectangle) have distinct equal-area rectangles.
+  const bool triangle_like = hull_area < 0.56 * min_area;
   const Option* best = nullptr;
   for (const auto& o : options)
-    if (o.long_edge && o.area <= min_area * 1.06 && (!best || o.length > best->length + 1e-9))
+    if (triangle_like && o.long_edge && o.area <= min_area * 1.06 &&
+        (!best || o.length > best->length + 1e-9))
       best = &o;
   if (!best)
     for (const auto& o : options)

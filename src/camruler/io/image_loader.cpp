@@ -83,6 +83,33 @@ std::variant<cv::Mat, LoadError> decode_image(const std::vector<uint8_t>& bytes,
   return image;
 }
 
+std::variant<LoadedImage, LoadError> load_image_reduced(const std::string& path,
+                                                        const LoadOptions& options) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file)
+    return make_error(LoadErrorKind::kNotFound, path, "cannot open the file; check the path");
+  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(file)),
+                             std::istreambuf_iterator<char>());
+  long long w = 0, h = 0;
+  const bool is_jpeg = bytes.size() > 2 && bytes[0] == 0xFF && bytes[1] == 0xD8;
+  if (is_jpeg && options.reduce_above_megapixels > 0 && peek_size(bytes, w, h) &&
+      double(w) * double(h) > options.reduce_above_megapixels * 1e6 &&
+      double(w) * double(h) <= options.max_megapixels * 1e6 && !jpeg_is_truncated(bytes)) {
+    cv::Mat image;
+    try {
+      image = cv::imdecode(bytes, cv::IMREAD_REDUCED_COLOR_2);
+    } catch (const cv::Exception&) {
+      image.release();
+    }
+    // EXIF rotation may swap the sides; the reduction is the same either way.
+    if (!image.empty()) return LoadedImage{image, 2, cv::Size(image.cols * 2, image.rows * 2)};
+  }
+  auto full = decode_image(bytes, path, options);
+  if (auto* e = std::get_if<LoadError>(&full)) return *e;
+  cv::Mat image = std::get<cv::Mat>(full);
+  return LoadedImage{image, 1, image.size()};
+}
+
 std::variant<cv::Mat, LoadError> load_image(const std::string& path, const LoadOptions& options) {
   std::ifstream file(path, std::ios::binary);
   if (!file)

@@ -20,6 +20,15 @@ struct LoadError {
 
 struct LoadOptions {
   double max_megapixels = 200.0;
+  // JPEGs larger than this are decoded at half size by the JPEG decoder itself (DCT scaling,
+  // about 3x faster than a full decode) and `LoadedImage::reduction` says so; 0: never.
+  double reduce_above_megapixels = 0;
+};
+
+struct LoadedImage {
+  cv::Mat bgr;
+  int reduction = 1;  // original pixels per decoded pixel (1 or 2)
+  cv::Size original_size;
 };
 
 // BGR CV_8UC3 image with EXIF orientation applied, or the reason it could not be read.
@@ -28,5 +37,9 @@ std::variant<cv::Mat, LoadError> load_image(const std::string& path,
 std::variant<cv::Mat, LoadError> decode_image(const std::vector<uint8_t>& bytes,
                                               const std::string& name,
                                               const LoadOptions& options = {});
+
+// As load_image, with the optional reduced decode of very large JPEGs.
+std::variant<LoadedImage, LoadError> load_image_reduced(const std::string& path,
+                                                        const LoadOptions& options);
 
 }  // namespace camruler::io

@@ -71,6 +71,29 @@ double size_uncertainty(const ObjectMeasurement& o, const SheetDetection& sheet,
 
 }  // namespace
 
+void scale_report_pixels(MeasureReport& report, double factor, cv::Size original_size) {
+  report.image_size = original_size;
+  if (factor == 1.0) return;
+  report.mm_per_px_at_center /= factor;
+  if (report.sheet) {
+    SheetDetection& s = *report.sheet;
+    for (auto& c : s.corners_in_image) c *= factor;
+    // sheet_from_original = sheet_from_decoded * decoded_from_original.
+    const cv::Matx33d decoded_from_original(1.0 / factor, 0, 0, 0, 1.0 / factor, 0, 0, 0, 1);
+    s.sheet_from_image = PlaneHomography(s.sheet_from_image.matrix() * decoded_from_original);
+    s.disc_center_in_image *= factor;
+    s.disc_radius_px *= factor;
+    s.edge_rms_px *= factor;
+    if (s.focal_px) *s.focal_px *= factor;
+  }
+  for (auto& o : report.objects) {
+    for (auto& p : o.contour_in_image) p *= factor;
+    o.bbox_in_image = cv::Rect2d(o.bbox_in_image.x * factor, o.bbox_in_image.y * factor,
+                                 o.bbox_in_image.width * factor, o.bbox_in_image.height * factor);
+    o.center_in_image *= factor;
+  }
+}
+
 const char* method_name(MeasureMethod method) {
   return method == MeasureMethod::kBbox ? "bbox" : "plane";
 }
@@ -128,7 +151,7 @@ MeasureReport measure_image(const cv::Mat& bgr, const MeasureOptions& options) {
     o.outline_in_sheet = s.outline_in_sheet;
     o.contour_in_image = to_image(s.outline_in_sheet, image_from_sheet);
     o.overhangs_sheet = s.overhangs_sheet;
-    o.has_height = s.shadow_fraction > 0.05 || s.shading_spread > 0.15;
+    o.has_height = s.shadow_fraction > 0.05 || s.shading_spread > 0.3;
     std::vector<cv::Point2f> cf(o.contour_in_image.begin(), o.contour_in_image.end());
     o.bbox_in_image = cv::boundingRect(cf);
     o.touches_image_border = o.bbox_in_image.x <= 1 || o.bbox_in_image.y <= 1 ||

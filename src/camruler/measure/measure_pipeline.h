@@ -83,4 +83,8 @@ struct MeasureReport {
 
 MeasureReport measure_image(const cv::Mat& bgr, const MeasureOptions& options);
 
+// Re-expresses a report made on an image decoded at 1/`factor` size in the original image's
+// pixels (corners, homography, contours, boxes, centres, image size). Millimetres are unchanged.
+void scale_report_pixels(MeasureReport& report, double factor, cv::Size original_size);
+
 }  // namespace camruler::measure
