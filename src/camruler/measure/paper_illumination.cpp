@@ -118,58 +118,56 @@ cv::Mat PaperIllumination::render(cv::Size size, double px_per_mm, cv::Point2d o
   return out(cv::Rect(0, 0, size.width, size.height)).clone();
 }
 
-cv::Mat paper_difference(const cv::Mat& bgr_u8, const cv::Mat& paper) {
+namespace {
+
+// `formula(pixel, paper)` for every pixel, in parallel, into a CV_32F image.
+template <typename Formula>
+cv::Mat per_pixel(const cv::Mat& bgr_u8, const cv::Mat& paper, Formula formula) {
   cv::Mat out(bgr_u8.size(), CV_32F);
   cv::parallel_for_(cv::Range(0, bgr_u8.rows), [&](const cv::Range& rows) {
     for (int y = rows.start; y < rows.end; ++y) {
       const cv::Vec3b* p = bgr_u8.ptr<cv::Vec3b>(y);
       const cv::Vec3f* q = paper.ptr<cv::Vec3f>(y);
       float* o = out.ptr<float>(y);
-      for (int x = 0; x < bgr_u8.cols; ++x) {
-        const float rb = p[x][0] / q[x][0], rg = p[x][1] / q[x][1], rr = p[x][2] / q[x][2];
-        const float luma = 0.114f * rb + 0.587f * rg + 0.299f * rr;
-        const float chroma =
-            std::max({std::abs(rb - luma), std::abs(rg - luma), std::abs(rr - luma)});
-        o[x] = std::max(1.0f - luma, chroma);
-      }
+      for (int x = 0; x < bgr_u8.cols; ++x) o[x] = formula(p[x], q[x]);
     }
   });
   return out;
+}
+
+// Per-channel ratio to paper, their luma-weighted mean, and the largest channel's departure.
+struct Ratios {
+  float luma, chroma;
+};
+
+Ratios ratios(const cv::Vec3b& p, const cv::Vec3f& q) {
+  const float rb = p[0] / q[0], rg = p[1] / q[1], rr = p[2] / q[2];
+  const float luma = 0.114f * rb + 0.587f * rg + 0.299f * rr;
+  return {luma, std::max({std::abs(rb - luma), std::abs(rg - luma), std::abs(rr - luma)})};
+}
+
+}  // namespace
+
+cv::Mat paper_difference(const cv::Mat& bgr_u8, const cv::Mat& paper) {
+  return per_pixel(bgr_u8, paper, [](const cv::Vec3b& p, const cv::Vec3f& q) {
+    const Ratios r = ratios(p, q);
+    return std::max(1.0f - r.luma, r.chroma);
+  });
 }
 
 cv::Mat paper_chroma_difference(const cv::Mat& bgr_u8, const cv::Mat& paper) {
-  cv::Mat out(bgr_u8.size(), CV_32F);
-  cv::parallel_for_(cv::Range(0, bgr_u8.rows), [&](const cv::Range& rows) {
-    for (int y = rows.start; y < rows.end; ++y) {
-      const cv::Vec3b* p = bgr_u8.ptr<cv::Vec3b>(y);
-      const cv::Vec3f* q = paper.ptr<cv::Vec3f>(y);
-      float* o = out.ptr<float>(y);
-      for (int x = 0; x < bgr_u8.cols; ++x) {
-        const float rb = p[x][0] / q[x][0], rg = p[x][1] / q[x][1], rr = p[x][2] / q[x][2];
-        const float luma = 0.114f * rb + 0.587f * rg + 0.299f * rr;
-        o[x] = std::max({std::abs(rb - luma), std::abs(rg - luma), std::abs(rr - luma)}) /
-               std::max(luma, 0.05f);
-      }
-    }
+  return per_pixel(bgr_u8, paper, [](const cv::Vec3b& p, const cv::Vec3f& q) {
+    const Ratios r = ratios(p, q);
+    return r.chroma / std::max(r.luma, 0.05f);
   });
-  return out;
 }
 
 cv::Mat paper_luma_difference(const cv::Mat& bgr_u8, const cv::Mat& paper) {
-  cv::Mat out(bgr_u8.size(), CV_32F);
-  cv::parallel_for_(cv::Range(0, bgr_u8.rows), [&](const cv::Range& rows) {
-    for (int y = rows.start; y < rows.end; ++y) {
-      const cv::Vec3b* p = bgr_u8.ptr<cv::Vec3b>(y);
-      const cv::Vec3f* q = paper.ptr<cv::Vec3f>(y);
-      float* o = out.ptr<float>(y);
-      for (int x = 0; x < bgr_u8.cols; ++x) {
-        const float luma = 0.114f * p[x][0] + 0.587f * p[x][1] + 0.299f * p[x][2];
-        const float paper_luma = 0.114f * q[x][0] + 0.587f * q[x][1] + 0.299f * q[x][2];
-        o[x] = 1.0f - luma / paper_luma;
-      }
-    }
+  return per_pixel(bgr_u8, paper, [](const cv::Vec3b& p, const cv::Vec3f& q) {
+    const float luma = 0.114f * p[0] + 0.587f * p[1] + 0.299f * p[2];
+    const float paper_luma = 0.114f * q[0] + 0.587f * q[1] + 0.299f * q[2];
+    return 1.0f - luma / paper_luma;
   });
-  return out;
 }
 
 }  // namespace camruler::measure
