@@ -1,5 +1,7 @@
 #include "camruler/io/locate_annotation.h"
 
+#include "camruler/plane/cuboid_fit.h"
+
 #include <opencv2/imgproc.hpp>
 
 #include <array>
@@ -24,19 +26,6 @@ bool project(const plane::PlaneCalibration& cal, const cv::Point3d& p, cv::Point
   const cv::Vec3d q = pose.camera_matrix * c;
   out = {q[0] / q[2], q[1] / q[2]};
   return true;
-}
-
-std::array<cv::Point3d, 8> corners_of(const plane::Cuboid& b) {
-  const double c = std::cos(b.yaw_rad), s = std::sin(b.yaw_rad);
-  const double hx[4] = {-1, 1, 1, -1}, hy[4] = {-1, -1, 1, 1};
-  std::array<cv::Point3d, 8> out;
-  for (int k = 0; k < 4; ++k) {
-    const double lx = hx[k] * b.length_mm / 2, ly = hy[k] * b.width_mm / 2;
-    const cv::Point2d p = b.center_in_plane + cv::Point2d(c * lx - s * ly, s * lx + c * ly);
-    out[size_t(k)] = {p.x, p.y, 0};
-    out[size_t(k) + 4] = {p.x, p.y, b.height_mm};
-  }
-  return out;
 }
 
 cv::Point px(const cv::Point2d& p) {
@@ -73,7 +62,7 @@ cv::Mat annotate_locate(const cv::Mat& bgr, const plane::PlaneCalibration& cal,
       cv::arrowedLine(out, px(*ob.shift_start_in_image), px(*ob.shift_end_in_image), {255, 128, 0},
                       2 * thick, cv::LINE_AA, 0, 0.2);
     if (ob.cuboid) {
-      const auto corners = corners_of(*ob.cuboid);
+      const auto corners = plane::cuboid_corners(*ob.cuboid);
       std::array<cv::Point2d, 8> p;
       bool ok = true;
       for (size_t k = 0; k < 8; ++k) ok = ok && project(cal, corners[k], p[k]);
