@@ -1,6 +1,7 @@
 // Stereo throughput on 640x480 pairs: YOLOv8n at 480 on every left frame (the paper's setting),
 // detection every 3rd / 5th frame with the BoT-SORT tracker carrying the boxes in between, and the
 // stereo part alone (NCC matching + model, per object). Frames per second is the `fps` counter.
+// rect:1 runs the network on the frame's aspect (480x384) instead of the square 480x480.
 //
 //   camruler_bench_stereo [--benchmark_filter=...]
 //
@@ -8,6 +9,7 @@
 // people); the right frame is the same photo moved 24 px left (a fronto-parallel scene), so the
 // detector, the tracker and the matcher all do their real work. Needs
 // ../shared/models/yolov8n-coco-opset12.onnx for the detector cases (skipped when absent).
+#include "camruler/detect/letterbox.h"
 #include "camruler/detect/yolo_detector.h"
 #include "camruler/stereo/distance_model.h"
 #include "camruler/stereo/ncc_matcher.h"
@@ -50,7 +52,9 @@ const Pair& pair() {
   return p;
 }
 
-std::unique_ptr<camruler::detect::YoloDetector> make_detector(benchmark::State& state) {
+// rect: the frame's aspect at imgsz 480 (480x384 for 640x480, what Ultralytics' predictor runs on
+// video), else the square 480x480 input.
+std::unique_ptr<camruler::detect::YoloDetector> make_detector(benchmark::State& state, bool rect) {
   if (!fs::exists(kModel)) {
     state.SkipWithError("../shared/models/yolov8n-coco-opset12.onnx is absent");
     return nullptr;
@@ -58,6 +62,11 @@ std::unique_ptr<camruler::detect::YoloDetector> make_detector(benchmark::State& 
   camruler::detect::YoloOptions options;
   options.model_path = kModel.string();
   options.input_size = 480;
+  if (rect) {
+    const cv::Size input = camruler::detect::rect_input_size(pair().left.size(), 480);
+    options.input_size = input.width;
+    options.input_height = input.height;
+  }
   std::string error;
   auto detector = camruler::detect::YoloDetector::create(options, &error);
   if (!detector) state.SkipWithError(error.c_str());
@@ -78,7 +87,7 @@ int measure(const std::vector<cv::Rect2d>& boxes, const camruler::stereo::Distan
 // matching, model. Between detections the tracks move on with their Kalman velocity.
 void BM_StereoPipeline(benchmark::State& state) {
   const int every = int(state.range(0));
-  auto detector = make_detector(state);
+  auto detector = make_detector(state, state.range(1) != 0);
   if (!detector) return;
   auto tracker = camruler::track::make_tracker(camruler::track::TrackerConfig::botsort());
   const auto model = camruler::stereo::DistanceModel::pinhole(550, 75);
@@ -106,10 +115,8 @@ void BM_StereoPipeline(benchmark::State& state) {
   state.counters["objects_per_frame"] = double(objects) / double(std::max(1L, frame));
 }
 BENCHMARK(BM_StereoPipeline)
-    ->Arg(1)
-    ->Arg(3)
-    ->Arg(5)
-    ->ArgName("detect_every")
+    ->ArgsProduct({{1, 3, 5}, {0, 1}})
+    ->ArgNames({"detect_every", "rect"})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(3.0)
     ->UseRealTime();

@@ -7,6 +7,7 @@
 #include "stereo_common.h"
 #include "stereo_input.h"
 
+#include "camruler/detect/letterbox.h"
 #include "camruler/detect/yolo_detector.h"
 #include "camruler/io/mot_io.h"
 #include "camruler/io/stereo_calibration_io.h"
@@ -36,6 +37,7 @@ struct Options {
   bool no_rectify = false;
   std::string boxes, model;
   int imgsz = 480;
+  bool square = false;
   float conf = 0.25f;
   int detect_every = 1;
   std::string tracker = "botsort";
@@ -78,7 +80,11 @@ RunFn setup_stereo_run(CLI::App& sub) {
   sub.add_option("--boxes", o->boxes,
                  "left boxes, MOT-challenge text (frame,id,x,y,w,h,score,...)");
   sub.add_option("--model", o->model, "YOLO ONNX model for detection on the left frames");
-  sub.add_option("--imgsz", o->imgsz, "detector input size")->capture_default_str();
+  sub.add_option("--imgsz", o->imgsz, "detector input size (the longer side)")
+      ->capture_default_str();
+  sub.add_flag("--square", o->square,
+               "run the detector on imgsz x imgsz; default: the frames' aspect (640x480 at 480: "
+               "480x384, as Ultralytics' predictor), the same boxes for a fifth less work");
   sub.add_option("--conf", o->conf, "detector confidence threshold")->capture_default_str();
   sub.add_option("--detect-every", o->detect_every,
                  "run the detector every N frames; the tracker carries boxes in between")
@@ -188,18 +194,20 @@ RunFn setup_stereo_run(CLI::App& sub) {
         obj.detection.class_id = r.extra[0] >= 0 ? int(r.extra[0]) : 0;
         supplied[r.frame].push_back(obj);
       }
-    } else {
+    }
+    // The detector is made at the first frame, when its aspect is known (see --square).
+    auto make_detector = [&](cv::Size frame_size, std::string* why) {
       detect::YoloOptions yo;
       yo.model_path = o->model;
       yo.input_size = o->imgsz;
-      yo.conf_threshold = o->conf;
-      std::string error;
-      detector = detect::YoloDetector::create(yo, &error);
-      if (!detector) {
-        std::cerr << me << error << "\n";
-        return kExitModel;
+      if (!o->square) {
+        const cv::Size input = detect::rect_input_size(frame_size, o->imgsz);
+        yo.input_size = input.width;
+        yo.input_height = input.height;
       }
-    }
+      yo.conf_threshold = o->conf;
+      return detect::YoloDetector::create(yo, why);
+    };
     std::unique_ptr<track::MultiObjectTracker> tracker;
     if (o->tracker != "none") {
       auto config = track::builtin_tracker_config(o->tracker);
@@ -267,6 +275,14 @@ RunFn setup_stereo_run(CLI::App& sub) {
           if (o->distance_model == "pinhole") model.focal_px = calib->focal_px();
         }
       }
+      if (frames == 1 && o->boxes.empty()) {
+        std::string why;
+        detector = make_detector(size, &why);
+        if (!detector) {
+          std::cerr << me << why << "\n";
+          return kExitModel;
+        }
+      }
       if (frames == 1)
         match.band_px =
             o->band_px >= 0 ? o->band_px : (rectify || !calib ? 3 : std::max(3, size.height / 20));
@@ -285,7 +301,7 @@ RunFn setup_stereo_run(CLI::App& sub) {
       }
       total_ms["detect"] += ms_since(t);
       t = Clock::now();
-      if (!detector) {
+      if (!o->boxes.empty()) {
         const auto it = supplied.find(int(frames));
         if (it != supplied.end()) objects = it->second;
         bool all_ids = true;

@@ -66,5 +66,20 @@ TEST(Letterbox, UnletterboxClipsToTheImage) {
   EXPECT_DOUBLE_EQ(back.y + back.height, 740);
 }
 
+TEST(Letterbox, RectInputIsTheFrameScaledToTheLongSideRoundedUpToTheStride) {
+  EXPECT_EQ(rect_input_size({640, 480}, 480), cv::Size(480, 384));   // 480x360 padded to 384
+  EXPECT_EQ(rect_input_size({640, 480}, 640), cv::Size(640, 480));   // already multiples of 32
+  EXPECT_EQ(rect_input_size({1242, 375}, 640), cv::Size(640, 224));  // KITTI: 640x193
+  EXPECT_EQ(rect_input_size({480, 640}, 480), cv::Size(384, 480));   // portrait
+  EXPECT_EQ(rect_input_size({0, 480}, 480), cv::Size());
+  // The rectangle keeps the letterbox gain of the square input: same detections, less padding.
+  const Letterbox square = letterbox_for({640, 480}, {480, 480});
+  const Letterbox rect = letterbox_for({640, 480}, rect_input_size({640, 480}, 480));
+  EXPECT_DOUBLE_EQ(rect.gain, square.gain);
+  EXPECT_EQ(rect.scaled_size, square.scaled_size);
+  EXPECT_EQ(rect.top, 12);
+  EXPECT_EQ(rect.left, 0);
+}
+
 }  // namespace
 }  // namespace camruler::detect

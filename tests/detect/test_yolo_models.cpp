@@ -97,6 +97,38 @@ TEST_P(RealModel, RunsAt480And320) {
   }
 }
 
+TEST_P(RealModel, RectangularInputFindsWhatTheSquareOneFinds) {
+  const cv::Mat bus = cv::imread(kShared + "/data/bus.jpg");  // 810x1080, portrait
+  YoloOptions o;
+  o.model_path = model_path(GetParam());
+  o.input_size = 384;
+  o.input_height = 480;
+  std::string error;
+  auto rect = YoloDetector::create(o, &error);
+  ASSERT_TRUE(rect) << error;
+  EXPECT_EQ(rect->input_size(), 384);
+  EXPECT_EQ(rect->input_height(), 480);
+  auto square = make(480);
+  ASSERT_TRUE(square);
+  const auto a = rect->detect(bus);
+  const auto b = square->detect(bus);
+  int matched = 0, confident = 0;
+  for (const auto& d : b) {
+    if (d.score < 0.5f) continue;
+    ++confident;
+    for (const auto& e : a) {
+      const double iou =
+          (d.box_in_image & e.box_in_image).area() / (d.box_in_image | e.box_in_image).area();
+      if (e.class_id == d.class_id && iou > 0.9) {
+        ++matched;
+        break;
+      }
+    }
+  }
+  EXPECT_GE(confident, 4);
+  EXPECT_EQ(matched, confident);
+}
+
 TEST_P(RealModel, BatchEqualsOneByOne) {
   YoloOptions o;
   o.model_path = model_path(GetParam());

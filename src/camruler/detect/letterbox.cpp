@@ -39,6 +39,16 @@ cv::Mat letterbox_image(const cv::Mat& bgr, const Letterbox& lb) {
   return out;
 }
 
+cv::Size rect_input_size(cv::Size frame_size, int long_side, int stride) {
+  if (frame_size.width <= 0 || frame_size.height <= 0 || long_side <= 0 || stride <= 0) return {};
+  const double gain = double(long_side) / std::max(frame_size.width, frame_size.height);
+  auto up = [&](double v) {
+    const int px = int(std::nearbyint(v * gain));
+    return (px + stride - 1) / stride * stride;
+  };
+  return {up(frame_size.width), up(frame_size.height)};
+}
+
 cv::Rect2d image_from_input(const cv::Rect2d& box, const Letterbox& lb) {
   // Ultralytics recomputes the padding from the gain (scale_boxes), which equals left/top.
   const double pad_x =

@@ -30,6 +30,12 @@ cv::Mat letterbox_image(const cv::Mat& bgr, const Letterbox& letterbox);
 // (Ultralytics scale_boxes: subtract the padding, divide by the gain, clip).
 cv::Rect2d image_from_input(const cv::Rect2d& box_in_input, const Letterbox& letterbox);
 
+// The smallest network input for frames of frame_size at imgsz `long_side` (Ultralytics'
+// LetterBox with auto=True, what its predictor uses for PyTorch models on video): the frame
+// scaled so that its longer side is long_side, each side rounded up to a multiple of stride.
+// 640x480 at 480 gives 480x384. Empty when a size is not positive.
+cv::Size rect_input_size(cv::Size frame_size, int long_side, int stride = 32);
+
 // A box in original image pixels mapped to network input pixels (the inverse, unclipped).
 cv::Rect2d input_from_image(const cv::Rect2d& box_in_image, const Letterbox& letterbox);
 

@@ -68,7 +68,7 @@ bool check_options(const YoloOptions& o, std::string* error) {
     if (!(t >= 0 && t <= 1))
       return fail(error, "the confidence gate of class '" + name + "' must be between 0 and 1");
   }
-  if (o.input_size < 0 || o.input_size > 8192)
+  if (o.input_size < 0 || o.input_size > 8192 || o.input_height < 0 || o.input_height > 8192)
     return fail(error, "the input size must be 0 (the model's own) or a multiple of 32");
   if (o.max_batch < 1) return fail(error, "the batch size must be at least 1");
   if (o.max_detections < 1) return fail(error, "the maximum number of detections must be >= 1");
@@ -80,7 +80,7 @@ std::optional<PreparedYoloGraph> prepare(const YoloOptions& options, std::string
   std::vector<uint8_t> bytes;
   if (!model_bytes(options, &bytes, error)) return std::nullopt;
   std::string why;
-  auto prepared = prepare_yolo_graph(bytes, options.input_size, &why);
+  auto prepared = prepare_yolo_graph(bytes, options.input_size, options.input_height, &why);
   if (!prepared && error) {
     *error = options.model_bytes.empty() ? "'" + options.model_path + "': " + why : why;
   }
@@ -189,6 +189,9 @@ const YoloOptions& YoloDetector::options() const {
 }
 int YoloDetector::input_size() const {
   return impl_->input.width;
+}
+int YoloDetector::input_height() const {
+  return impl_->input.height;
 }
 const YoloTimings& YoloDetector::last_timings() const {
   return impl_->timings;

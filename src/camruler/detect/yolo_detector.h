@@ -38,7 +38,12 @@ namespace camruler::detect {
 struct YoloOptions {
   std::string model_path;            // ONNX file; ignored when model_bytes is not empty
   std::vector<uint8_t> model_bytes;  // the ONNX file's contents, as an alternative to a path
-  int input_size = 0;  // square network input side in px, multiple of 32; 0 = the model's own
+  int input_size = 0;  // network input width in px, multiple of 32; 0 = the model's own
+  // Network input height, multiple of 32; 0 = input_size (square). A rectangle matching the
+  // frames' aspect is what Ultralytics' own predictor runs on video (minimal letterbox, e.g.
+  // 480x384 for 640x480 frames at imgsz 480): the same detections with a fifth less work.
+  // See rect_input_size() in letterbox.h. Only the head-cut route can run it.
+  int input_height = 0;
   float conf_threshold = 0.25f;  // keep boxes whose best class score is above this
   float iou_threshold = 0.7f;    // NMS: suppress same-class boxes overlapping more than this
   // Per-class confidence gate, by class name: replaces conf_threshold for that class (the paper
@@ -71,7 +76,8 @@ struct YoloModelInfo {
   YoloRoute route = YoloRoute::kHeadCut;
   int reg_max = 16;                       // DFL bins per box side (route kHeadCut)
   std::vector<std::string> head_outputs;  // tensors the graph was cut at (route kHeadCut)
-  int input_size = 0;                     // the network input side actually used
+  int input_size = 0;                     // the network input width actually used
+  int input_height = 0;                   // and its height
   std::size_t nodes_kept = 0;             // graph nodes handed to OpenCV
   std::size_t nodes_total = 0;            // graph nodes in the file
 };
@@ -109,7 +115,8 @@ class YoloDetector final : public Detector {
 
   const YoloModelInfo& info() const;
   const YoloOptions& options() const;  // model_bytes is cleared after loading
-  int input_size() const;              // network input side in px
+  int input_size() const;              // network input width in px
+  int input_height() const;            // network input height in px
   const YoloTimings& last_timings() const;
 
  private:

@@ -255,7 +255,8 @@ std::optional<std::vector<std::string>> parse_names_literal(const std::string& t
 }
 
 std::optional<PreparedYoloGraph> prepare_yolo_graph(const std::vector<uint8_t>& bytes,
-                                                    int input_size, std::string* error) {
+                                                    int input_size, int input_height,
+                                                    std::string* error) {
   auto fail = [&](const std::string& why) -> std::optional<PreparedYoloGraph> {
     if (error) *error = why;
     return std::nullopt;
@@ -361,8 +362,8 @@ std::optional<PreparedYoloGraph> prepare_yolo_graph(const std::vector<uint8_t>& 
     }
     for (int h : head) info.head_outputs.push_back(g->node(h).output(0));
     const int side = input_size > 0 ? input_size : 0;
-    out.input_height = side ? side : info.model_input_height;
     out.input_width = side ? side : info.model_input_width;
+    out.input_height = input_height > 0 ? input_height : side ? side : info.model_input_height;
     if (out.input_width % info.max_stride || out.input_height % info.max_stride ||
         out.input_width <= 0 || out.input_height <= 0) {
       return fail("the input size " + std::to_string(out.input_width) + "x" +
@@ -387,11 +388,14 @@ std::optional<PreparedYoloGraph> prepare_yolo_graph(const std::vector<uint8_t>& 
     out.num_classes = nc;
     out.input_height = in_dims[2] > 0 ? int(in_dims[2]) : info.model_input_height;
     out.input_width = in_dims[3] > 0 ? int(in_dims[3]) : info.model_input_width;
-    if (input_size > 0 && (input_size != out.input_width || input_size != out.input_height)) {
+    const int want_height = input_height > 0 ? input_height : input_size;
+    if ((input_size > 0 && input_size != out.input_width) ||
+        (want_height > 0 && want_height != out.input_height)) {
       return fail("this model's decode is fixed at " + std::to_string(out.input_width) + "x" +
                   std::to_string(out.input_height) +
                   " (no per-scale detect head was found to cut at), so it cannot run at " +
-                  std::to_string(input_size));
+                  std::to_string(input_size > 0 ? input_size : out.input_width) + "x" +
+                  std::to_string(want_height > 0 ? want_height : out.input_height));
     }
   }
   if (!info.names.empty() && int(info.names.size()) != out.num_classes) {
@@ -404,6 +408,7 @@ std::optional<PreparedYoloGraph> prepare_yolo_graph(const std::vector<uint8_t>& 
   rewrite_unequal_splits(g);
   set_input_dims(image_input, out.input_height, out.input_width);
   info.input_size = out.input_width;
+  info.input_height = out.input_height;
   info.nodes_kept = std::size_t(g->node_size());
   out.onnx.resize(model.ByteSizeLong());
   if (!model.SerializeToArray(out.onnx.data(), int(out.onnx.size()))) {

@@ -21,10 +21,11 @@ struct PreparedYoloGraph {
 };
 
 // Parses the model (bytes of an .onnx file), checks that it is a YOLOv8/YOLO11 detect export and
-// rewrites it for the requested square input side (0: the model's own size). On failure returns
-// nullopt with *error set to one sentence.
+// rewrites it for the requested input width and height (0: the model's own size; height 0: the
+// width, square). On failure returns nullopt with *error set to one sentence.
 std::optional<PreparedYoloGraph> prepare_yolo_graph(const std::vector<uint8_t>& model,
-                                                    int input_size, std::string* error);
+                                                    int input_width, int input_height,
+                                                    std::string* error);
 
 // Ultralytics writes metadata_props "names" as a Python dict literal: {0: 'person', 1: "it's"}.
 // The names by id (ids must be 0..n-1), or nullopt when the text is not such a literal.
