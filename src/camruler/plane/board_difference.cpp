@@ -98,6 +98,59 @@ std::vector<cv::Point> largest_part(cv::Mat& mask) {
   return contours[best];
 }
 
+// Median ratio of the board pixels of `diff` (>= 0, not marked in `object`, at least gap_px
+// from it): this photo's noise level around the object; `fallback` when too few are left.
+double background_level(const cv::Mat& diff, const cv::Mat& object, int gap_px, double fallback) {
+  cv::Mat near_object;
+  cv::dilate(object, near_object,
+             cv::getStructuringElement(cv::MORPH_RECT, {2 * gap_px + 1, 2 * gap_px + 1}));
+  std::vector<double> v;
+  const int step = diff.total() > 200000 ? 3 : 1;  // a sample is enough for a median
+  for (int y = 0; y < diff.rows; y += step) {
+    const float* d = diff.ptr<float>(y);
+    const uint8_t* o = near_object.ptr<uint8_t>(y);
+    for (int x = 0; x < diff.cols; x += step)
+      if (d[x] >= 0 && !o[x]) v.push_back(d[x]);
+  }
+  return v.size() < 200 ? fallback : median(std::move(v));
+}
+
+// Hysteresis (as in Canny): the connected parts of (diff > low) that contain a pixel of
+// `strong`. Isolated weak pixels are opened away first so that noise does not bridge objects.
+cv::Mat grow_into_weak(const cv::Mat& diff, const cv::Mat& strong, double low, int ring_px) {
+  cv::Mat weak = diff > low;
+  cv::morphologyEx(weak, weak, cv::MORPH_OPEN,
+                   cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3}));
+  weak |= strong;
+  cv::Mat labels;
+  const int n = cv::connectedComponents(weak, labels, 8, CV_32S);
+  std::vector<uint8_t> keep(size_t(n), 0);
+  for (int y = 0; y < strong.rows; ++y) {
+    const uint8_t* s = strong.ptr<uint8_t>(y);
+    const int* l = labels.ptr<int>(y);
+    for (int x = 0; x < strong.cols; ++x)
+      if (s[x]) keep[size_t(l[x])] = 1;
+  }
+  keep[0] = 0;
+  cv::Mat grown(weak.size(), CV_8U);
+  for (int y = 0; y < grown.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    const uint8_t* s = strong.ptr<uint8_t>(y);
+    uint8_t* o = grown.ptr<uint8_t>(y);
+    for (int x = 0; x < grown.cols; ++x) o[x] = keep[size_t(l[x])] && !s[x] ? 255 : 0;
+  }
+  // Only whole regions are added: the thin weak ring that blur leaves around every strong
+  // region would otherwise move all outlines outwards (and the cuboid's height with them).
+  cv::morphologyEx(grown, grown, cv::MORPH_OPEN,
+                   cv::getStructuringElement(cv::MORPH_ELLIPSE, {ring_px, ring_px}));
+  return grown | strong;
+}
+
+double weak_level(const BoardDifferenceOptions& options, double background) {
+  return std::min(options.threshold,
+                  std::max(options.weak_threshold, options.weak_noise_factor * background));
+}
+
 }  // namespace
 
 cv::Vec3d BoardAppearance::dark_at(const cv::Point2d& p) const {
@@ -205,6 +258,10 @@ FoundObject refine_object(const PlaneCalibration& cal, const BoardAppearance& mo
   const cv::Mat kernel3 = cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3});
   const cv::Mat kernel7 = cv::getStructuringElement(cv::MORPH_ELLIPSE, {7, 7});
   cv::morphologyEx(mask, mask, cv::MORPH_OPEN, kernel3);
+  if (options.weak_threshold < options.threshold) {
+    const double low = weak_level(options, background_level(diff, mask, 6, options.weak_threshold));
+    mask = grow_into_weak(diff, mask, low, 5);
+  }
   cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, kernel7);
   std::vector<cv::Point> contour = largest_part(mask);
   if (contour.size() < 8) return object;
@@ -266,6 +323,11 @@ BoardDifferenceReport find_objects_on_board(const PlaneCalibration& cal, const c
   cv::Mat mask = coarse > options.threshold;
   cv::morphologyEx(mask, mask, cv::MORPH_OPEN,
                    cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3}));
+  if (options.weak_threshold < options.threshold) {
+    const double low =
+        weak_level(options, background_level(coarse, mask, 3, options.weak_threshold));
+    mask = grow_into_weak(coarse, mask, low, 3);
+  }
   cv::morphologyEx(mask, mask, cv::MORPH_CLOSE,
                    cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5}));
   std::vector<std::vector<cv::Point>> contours;

@@ -17,7 +17,13 @@
 namespace camruler::plane {
 
 struct BoardDifferenceOptions {
-  double threshold = 0.12;    // colour distance / local light-dark contrast that marks an object
+  double threshold = 0.12;  // colour distance / local light-dark contrast that marks an object
+  // Hysteresis: pixels above this weaker ratio belong to an object when they are connected to
+  // pixels above `threshold` (a dark side standing over a dark square differs from it by less
+  // than the top face does, but by far more than the noise). Raised to weak_noise_factor times
+  // the median ratio of the board around the object when the photo is noisier.
+  double weak_threshold = 0.04;
+  double weak_noise_factor = 3.0;
   double edge_band_px = 1.8;  // near a square edge any mix of dark and light is expected
   int coarse_max_side_px =
       1100;                   // whole-board pass on a reduced copy; objects refined at full size
