@@ -69,6 +69,28 @@ TEST(DistanceModelFit, MlpFitsThePapersReferenceData) {
   EXPECT_GT(accuracy, 97.0);
 }
 
+TEST(DistanceModelFit, MlpInterpolatesBetweenTheReferenceDistancesToAPercent) {
+  // Trained at 500, 650, ..., 2000 mm, measured half-way between (575, 725, ..., 1925 mm): the
+  // log-space standardisation makes the 1 / d curves straight lines for the ReLU net, so the
+  // accuracy between the reference distances is what it is on them.
+  const auto samples = paper_samples(800, 75);
+  const FitReport report = fit_model(ModelKind::kMlp, samples);
+  ASSERT_TRUE(report.ok) << report.reason;
+  EXPECT_TRUE(report.model.log_space);
+  double distance = 0, width = 0, worst = 100;
+  int n = 0;
+  for (double z = 575; z < 2000; z += 150, ++n) {
+    const auto e = report.model.estimate(800 * 75 / z, 200 * 800 / z, 150 * 800 / z);
+    ASSERT_TRUE(e);
+    distance += accuracy_percent(e->distance_mm, z);
+    width += accuracy_percent(e->width_mm, 200);
+    worst = std::min(worst, accuracy_percent(e->distance_mm, z));
+  }
+  EXPECT_GT(distance / n, 99.5);
+  EXPECT_GT(width / n, 99.5);
+  EXPECT_GT(worst, 98.5);
+}
+
 TEST(DistanceModelFit, LinearIsExactOnPinholeDataWithADisparityOffset) {
   auto samples = paper_samples(800, 75);
   for (auto& s : samples) s.disparity_px -= 3.0;  // an uncalibrated rig's disparity offset

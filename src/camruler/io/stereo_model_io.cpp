@@ -21,6 +21,7 @@ std::string write_distance_model(const std::string& path, const stereo::Distance
         break;
       case stereo::ModelKind::kMlp: {
         fs << "layer_sizes" << m.net.layer_sizes();
+        fs << "log_space" << int(m.log_space);
         fs << "input_mean" << m.input_mean << "input_scale" << m.input_scale;
         fs << "output_mean" << std::vector<double>(m.output_mean.begin(), m.output_mean.end());
         fs << "output_scale" << std::vector<double>(m.output_scale.begin(), m.output_scale.end());
@@ -70,6 +71,9 @@ std::variant<stereo::DistanceModel, std::string> read_distance_model(const std::
         std::vector<int> sizes;
         std::vector<double> om, os;
         fs["layer_sizes"] >> sizes;
+        int log_space = 0;  // absent in files written before it: linear standardisation
+        if (!fs["log_space"].empty()) fs["log_space"] >> log_space;
+        m.log_space = log_space != 0;
         fs["input_mean"] >> m.input_mean;
         fs["input_scale"] >> m.input_scale;
         fs["output_mean"] >> om;

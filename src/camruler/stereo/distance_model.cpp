@@ -58,10 +58,15 @@ std::optional<SizeEstimate> DistanceModel::estimate(double d, double box_w, doub
     }
     case ModelKind::kMlp: {
       if (net.empty()) return std::nullopt;
-      const std::vector<double> y = net.predict({(d - input_mean) / input_scale});
-      e.distance_mm = y[0] * output_scale[0] + output_mean[0];
-      e.width_mm = (y[1] * output_scale[1] + output_mean[1]) * box_w;
-      e.height_mm = (y[2] * output_scale[2] + output_mean[2]) * box_h;
+      const double x = log_space ? std::log(d) : d;
+      std::vector<double> y = net.predict({(x - input_mean) / input_scale});
+      for (size_t k = 0; k < 3; ++k) {
+        y[k] = y[k] * output_scale[k] + output_mean[k];
+        if (log_space) y[k] = std::exp(y[k]);
+      }
+      e.distance_mm = y[0];
+      e.width_mm = y[1] * box_w;
+      e.height_mm = y[2] * box_h;
       break;
     }
   }
@@ -138,6 +143,10 @@ FitReport fit_model(ModelKind kind, const std::vector<ReferenceSample>& samples,
     const auto a = fit_line(d, iz), b = fit_line(d, ilw), c = fit_line(d, ilh);
     m.linear = {a[0], a[1], b[0], b[1], c[0], c[1]};
   } else {
+    m.log_space = options.mlp_log_space;
+    if (m.log_space)
+      for (std::vector<double>* v : {&d, &z, &lw, &lh})
+        for (double& x : *v) x = std::log(x);
     standardise(d, m.input_mean, m.input_scale);
     standardise(z, m.output_mean[0], m.output_scale[0]);
     standardise(lw, m.output_mean[1], m.output_scale[1]);

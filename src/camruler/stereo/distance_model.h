@@ -6,7 +6,11 @@
 //            1 / Z = (d + d0) / (f B) and 1 / lambda = f / Z, so the fit absorbs an unknown focal
 //            length, baseline and constant disparity offset of an uncalibrated rig.
 //   mlp      the paper's network: d -> (Z, lambda_w, lambda_h), 1 -> 16 ReLU -> 16 ReLU -> 3,
-//            MSE, Adam 0.001, 1000 epochs, on inputs and outputs standardised from the data
+//            MSE, Adam 0.001, 1000 epochs, on inputs and outputs standardised from the data.
+//            By default the standardisation is of log d and log Z, log lambda (log_space): all
+//            three outputs go as 1 / d, a straight line in log-log that the ReLU net reproduces
+//            between the reference distances instead of a chord of the hyperbola, and MSE in
+//            log space is the squared relative error that the accuracy figure measures.
 //
 // Distances are depths along the optical axis, in mm (the board's units). A disparity that is
 // not positive has no distance: estimate() returns nullopt rather than a made-up figure.
@@ -48,10 +52,12 @@ struct DistanceModel {
   double disparity_offset_px = 0;  // added to d (Middlebury's doffs; 0 for a rectified rig)
   // kLinear: {z0, z1, w0, w1, h0, h1}: 1 / Z = z0 + z1 d, 1 / lambda_w = w0 + w1 d, ...
   std::array<double, 6> linear{};
-  // kMlp: y = net((d - input_mean) / input_scale) * output_scale + output_mean, y = (Z, lw, lh)
+  // kMlp: y = net((x - input_mean) / input_scale) * output_scale + output_mean, with x = d and
+  // (Z, lw, lh) = y, or with log_space x = log d and (Z, lw, lh) = exp(y).
   Mlp net;
   double input_mean = 0, input_scale = 1;
   std::array<double, 3> output_mean{}, output_scale{1, 1, 1};
+  bool log_space = false;  // false: a model file from before log_space (linear standardisation)
 
   static DistanceModel pinhole(double focal_px, double baseline_mm, double disparity_offset_px = 0);
   std::optional<SizeEstimate> estimate(double disparity_px, double box_width_px,
@@ -67,6 +73,7 @@ struct FitOptions {
     return m;
   }();
   std::vector<int> hidden{16, 16};  // hidden layer sizes
+  bool mlp_log_space = true;        // standardise log d and the log outputs (see above)
   uint64_t seed = 7;                // initial weights
 };
 
