@@ -91,6 +91,10 @@ try {
   execFileSync(camruler, ['synth', '--out', work, '--count', '1', '--seed', '102', '--size', '1600x1200'], { stdio: 'ignore' });
   const photo = path.join(work, 'scene_0000.jpg');
   const truth = JSON.parse(fs.readFileSync(path.join(work, 'scene_0000.truth.json'), 'utf8'));
+  const coinDir = path.join(work, 'coin');
+  execFileSync(camruler, ['synth', '--out', coinDir, '--count', '1', '--seed', '7', '--size', '1200x900',
+                          '--reference', 'disc:24.26', '--tilt-max', '5', '--lighting', 'controlled'], { stdio: 'ignore' });
+  const coinPhoto = path.join(coinDir, 'scene_0000.jpg');
   const noSheet = path.join(work, 'grey.png');
   fs.writeFileSync(noSheet, greyPng(320, 240));
 
@@ -196,6 +200,19 @@ try {
   const rowsAfter = await page.locator('#objects-table tbody tr').count();
   const outlinesAfter = await page.locator('#overlay polygon.object-outline').count();
   check('removing an object drops its row and outline', rowsAfter === rows.length - 1 && outlinesAfter === rows.length - 1);
+
+  // A coin as the reference: the diameter box appears, the objects are measured, and the notes say
+  // that a coin gives the scale only.
+  await page.selectOption('#reference', 'disc');
+  check('choosing a coin shows the diameter box', !(await page.locator('#disc-size').isHidden()));
+  await page.fill('#disc-d', '24.26');
+  await page.setInputFiles('#file-input', coinPhoto);
+  await page.waitForSelector('#status[data-state="done"]', { timeout: 120000 });
+  const coinRows = await page.locator('#objects-table tbody tr').count();
+  const coinNotes = await page.locator('#notes').textContent();
+  check('a coin reference measures the objects and says scale only', coinRows > 0 && /scale only/.test(coinNotes),
+        `${coinRows} rows, notes: ${coinNotes}`);
+  await page.selectOption('#reference', 'a4');
 
   // No sheet: a clear message with a hint, no table.
   await page.setInputFiles('#file-input', noSheet);

@@ -108,6 +108,36 @@ TEST_F(MeasureApiTest, TheJsonIsExactlyWhatTheCliWrites) {
   EXPECT_EQ(json::parse(res->body), direct);
 }
 
+// A coin instead of a sheet: the page's "Coin or disc" choice sends reference=disc:D. The reply
+// is what `camruler measure --reference disc:D --json` writes, marked as not perspective-corrected.
+TEST_F(MeasureApiTest, ACoinReferenceIsMeasuredAsTheCliDoes) {
+  start();
+  synth::RandomSceneOptions o;
+  o.width = 1200;
+  o.height = 900;
+  o.reference = *parse_reference_spec("disc:24.26");
+  o.max_tilt_deg = 5;
+  o.lighting = synth::Lighting::kControlled;
+  synth::SceneSpec spec = synth::random_scene(o, 7);
+  spec.supersample = 1;
+  std::vector<uchar> bytes;
+  cv::imencode(".jpg", synth::render_scene(spec).bgr, bytes, {cv::IMWRITE_JPEG_QUALITY, 92});
+  const std::string jpeg(bytes.begin(), bytes.end());
+  auto res = post(jpeg, {{"reference", "disc:24.26"}}, "coin.jpg");
+  ASSERT_TRUE(res);
+  ASSERT_EQ(res->status, 200) << res->body.substr(0, 400);
+  const json body = json::parse(res->body);
+  EXPECT_EQ(body["reference"]["shape"], "disc");
+  EXPECT_EQ(body["reference"]["perspective_corrected"], false);
+  EXPECT_FALSE(body["objects"].empty());
+  measure::MeasureOptions options;
+  options.reference = *parse_reference_spec("disc:24.26");
+  const json direct = io::measure_report_to_json(
+      measure::measure_image(cv::imdecode(bytes, cv::IMREAD_COLOR), options),
+      LengthUnit::kMillimetre, "coin.jpg");
+  EXPECT_EQ(body, direct);
+}
+
 TEST_F(MeasureApiTest, APhotoWithoutASheetIs422WithMessageAndHint) {
   start();
   cv::Mat grey(480, 640, CV_8UC3, cv::Scalar(90, 90, 90));
@@ -129,7 +159,7 @@ TEST_F(MeasureApiTest, BadFieldsAreNamedIn400s) {
   start();
   const std::string jpeg = scene(102).jpeg;
   const std::vector<std::pair<std::string, std::string>> bad = {
-      {"reference", "banana"},     {"reference", "disc:24.26"},
+      {"reference", "banana"},     {"reference", "disc:-3"},
       {"units", "furlong"},        {"method", "magic"},
       {"detector", "best"},        {"object_height_mm", "-3"},
       {"object_height_mm", "1e9"}, {"min_confidence", "2"},

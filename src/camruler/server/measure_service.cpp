@@ -78,10 +78,6 @@ std::variant<MeasureRequest, ApiReply> parse_measure_fields(
       std::string error;
       auto spec = parse_reference_spec(value, &error);
       if (!spec) return bad_field(key, "is not a reference: " + error);
-      if (spec->is_disc())
-        return bad_field(key,
-                         "is a disc; disc references are not supported yet, use a sheet "
-                         "(a4, letter, card, WxH).");
       request.options.reference = *spec;
     } else if (key == "units" || key == "unit") {
       auto unit = parse_length_unit(value);

@@ -16,7 +16,7 @@
   const ui = {
     dropZone: $('drop-zone'), fileInput: $('file-input'), cameraInput: $('camera-input'),
     fileName: $('file-name'), reference: $('reference'), customSize: $('custom-size'),
-    customW: $('custom-w'), customH: $('custom-h'), units: $('units'), method: $('method'),
+    customW: $('custom-w'), customH: $('custom-h'), discSize: $('disc-size'), discD: $('disc-d'), units: $('units'), method: $('method'),
     objectHeight: $('object-height'), detectorRow: $('detector-row'), detector: $('detector'),
     measureButton: $('measure-button'), message: $('message'), messageText: $('message-text'),
     messageHint: $('message-hint'), status: $('status'), serverInfo: $('server-info'),
@@ -141,6 +141,10 @@
   }
 
   function referenceValue() {
+    if (ui.reference.value === 'disc') {
+      const d = Number(ui.discD.value);
+      return d > 0 ? `disc:${d}` : null;
+    }
     if (ui.reference.value !== 'custom') return ui.reference.value;
     const w = Number(ui.customW.value), h = Number(ui.customH.value);
     if (!(w > 0 && h > 0)) return null;
@@ -152,7 +156,7 @@
     if (!state.file) return;
     const reference = referenceValue();
     if (!reference) {
-      showMessage('Enter the custom reference size in millimetres.', 'Width and height must be positive numbers.');
+      showMessage('Enter the reference size in millimetres.', 'Sizes must be positive numbers.');
       return;
     }
     clearMessage();
@@ -571,9 +575,10 @@
   ui.measureButton.addEventListener('click', measure);
   ui.reference.addEventListener('change', () => {
     ui.customSize.hidden = ui.reference.value !== 'custom';
+    ui.discSize.hidden = ui.reference.value !== 'disc';
     measure();
   });
-  for (const input of [ui.customW, ui.customH, ui.units, ui.method, ui.objectHeight, ui.detector]) {
+  for (const input of [ui.customW, ui.customH, ui.discD, ui.units, ui.method, ui.objectHeight, ui.detector]) {
     input.addEventListener('change', measure);
   }
   // Dropping anywhere on the page works; the drop zone shows where.
