@@ -3,6 +3,7 @@
 #include "exit_codes.h"
 
 #include "camruler/detect/yolo_detector.h"
+#include "camruler/io/exif_focal.h"
 #include "camruler/io/image_loader.h"
 #include "camruler/io/measure_json.h"
 #include "camruler/io/measure_outputs.h"
@@ -128,7 +129,8 @@ RunFn setup_measure(CLI::App& sub) {
   sub.add_flag("--full-resolution", args->full_resolution,
                "Decode photos over 8 megapixels at full size (slower; default: half size)");
   sub.add_option("--focal-px", args->focal_px,
-                 "Focal length in pixels, if known (for --object-height)");
+                 "Focal length in pixels (for --object-height; default: from the photo's EXIF "
+                 "35 mm-equivalent focal length, else from the sheet)");
   return [args]() -> int {
     std::string error;
     auto ref = parse_reference_spec(args->reference, &error);
@@ -218,7 +220,18 @@ RunFn setup_measure(CLI::App& sub) {
         } else {
           io::LoadedImage& li = std::get<io::LoadedImage>(loaded);
           cv::Mat& image = li.bgr;
-          out.report = measure::measure_image(image, local);
+          measure::MeasureOptions per_image = local;
+          std::optional<io::ExifFocal> exif;
+          if (per_image.object_height_mm && !per_image.focal_px) {
+            exif = io::exif_focal_from_file(args->images[i], li.original_size);
+            if (exif) per_image.focal_px = exif->focal_px / li.reduction;
+          }
+          out.report = measure::measure_image(image, per_image);
+          if (exif)
+            out.report.notes.push_back(
+                "focal length from EXIF: " + std::to_string(int(exif->focal_35mm)) +
+                " mm equivalent, " + std::to_string(int(exif->focal_px)) +
+                " px (--focal-px overrides)");
           measure::scale_report_pixels(out.report, li.reduction, li.original_size);
           out.exit_code = exit_code_for(out.report.failure);
           if (!out.report.ok()) out.error = args->images[i] + ": " + out.report.message;

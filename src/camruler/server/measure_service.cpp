@@ -2,6 +2,7 @@
 
 #include "camruler/core/reference_spec.h"
 #include "camruler/detect/detector.h"
+#include "camruler/io/exif_focal.h"
 #include "camruler/io/image_loader.h"
 #include "camruler/io/measure_json.h"
 
@@ -158,8 +159,17 @@ UploadHandler make_measure_handler(MeasureServiceOptions options) {
       return api_error(load_error_status(error->kind), load_error_code(error->kind),
                        error->message);
 
-    const measure::MeasureReport report =
-        measure::measure_image(std::get<cv::Mat>(decoded), request.options);
+    const cv::Mat& image = std::get<cv::Mat>(decoded);
+    std::optional<io::ExifFocal> exif;
+    if (request.options.object_height_mm && !request.options.focal_px) {
+      exif = io::exif_focal_from_bytes(
+          std::vector<uint8_t>(upload.bytes.begin(), upload.bytes.end()), image.size());
+      if (exif) request.options.focal_px = exif->focal_px;
+    }
+    measure::MeasureReport report = measure::measure_image(image, request.options);
+    if (exif)
+      report.notes.push_back("focal length from EXIF: " + std::to_string(int(exif->focal_35mm)) +
+                             " mm equivalent, " + std::to_string(int(exif->focal_px)) + " px");
     ApiReply reply{200, io::measure_report_to_json(report, request.unit, upload.name)};
     if (!report.ok()) {
       reply.status = report.failure == measure::MeasureFailure::kInvalidOptions ? 400 : 422;
