@@ -12,9 +12,11 @@
 #include "stereo_common.h"
 
 #include "camruler/io/image_loader.h"
+#include "camruler/stereo/box_occlusion.h"
 #include "camruler/stereo/distance_model.h"
 #include "camruler/stereo/ncc_matcher.h"
 #include "camruler/stereo/synthetic_evaluation.h"
+#include "camruler/stereo/visible_surface.h"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -22,6 +24,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -37,6 +40,7 @@ struct Options {
   std::string kitti, middlebury, shared;
   std::string method = "patches";
   bool per_object = false;
+  bool no_occlusion = false;
   bool synthetic = false;
   uint64_t seed = 1;
 };
@@ -95,44 +99,16 @@ bool read_kitti_calib(const std::string& path, cv::Matx34d& p2, cv::Matx34d& p3)
   return found == 2;
 }
 
-// Median depth (camera 2 frame) of the labelled 3D box where rays through the 2D box hit it.
-std::optional<double> visible_surface_depth(const KittiObject& o, const cv::Matx34d& p2) {
-  const double f = p2(0, 0), cx = p2(0, 2), cy = p2(1, 2);
-  // P2 = K [I | t]: camera 2 centre in the reference frame is -t.
-  const cv::Vec3d t(p2(0, 3) / f, p2(1, 3) / f, p2(2, 3));
-  const cv::Vec3d origin = -t;
-  const double c = std::cos(o.ry), s = std::sin(o.ry);
-  // Box frame: x along the length, y down, z along the width; origin at the bottom centre.
-  auto to_box = [&](const cv::Vec3d& v) {  // rotation by -ry about y
-    return cv::Vec3d(c * v[0] - s * v[2], v[1], s * v[0] + c * v[2]);
-  };
-  const cv::Vec3d lo(-o.l / 2, -o.h, -o.w / 2), hi(o.l / 2, 0, o.w / 2);
-  const cv::Vec3d origin_in_box = to_box(origin - o.location);
-  std::vector<double> depths;
-  constexpr int kGrid = 24;
-  for (int j = 0; j < kGrid; ++j)
-    for (int i = 0; i < kGrid; ++i) {
-      const double u = o.box.x + (i + 0.5) * o.box.width / kGrid;
-      const double v = o.box.y + (j + 0.5) * o.box.height / kGrid;
-      const cv::Vec3d dir((u - cx) / f, (v - cy) / f, 1.0);  // per unit of camera-2 depth
-      const cv::Vec3d d = to_box(dir);
-      double t0 = 0, t1 = 1e9;
-      bool hit = true;
-      for (int k = 0; k < 3 && hit; ++k) {
-        if (std::abs(d[k]) < 1e-12) {
-          hit = origin_in_box[k] >= lo[k] && origin_in_box[k] <= hi[k];
-          continue;
-        }
-        double a = (lo[k] - origin_in_box[k]) / d[k], b = (hi[k] - origin_in_box[k]) / d[k];
-        if (a > b) std::swap(a, b);
-        t0 = std::max(t0, a);
-        t1 = std::min(t1, b);
-        hit = t0 <= t1;
-      }
-      if (hit && t0 > 0) depths.push_back(t0);  // t is the camera-2 depth of the hit
-    }
-  if (depths.size() < 4) return std::nullopt;
-  return median_of(depths);
+// The labelled 3D boxes in camera 2's frame. P2 = K [I | t] with t = K^-1 P2(:, 3): the label's
+// reference-camera location plus t is in camera 2's frame (rectified: same axes).
+std::vector<stereo::UprightBox> boxes_in_camera2(const std::vector<KittiObject>& objects,
+                                                 const cv::Matx34d& p2) {
+  const double tz = p2(2, 3);
+  const cv::Vec3d t((p2(0, 3) - p2(0, 2) * tz) / p2(0, 0), (p2(1, 3) - p2(1, 2) * tz) / p2(1, 1),
+                    tz);
+  std::vector<stereo::UprightBox> boxes;
+  for (const KittiObject& o : objects) boxes.push_back({o.location + t, o.h, o.w, o.l, o.ry});
+  return boxes;
 }
 
 struct KittiRow {
@@ -140,11 +116,14 @@ struct KittiRow {
   int occluded = 0;
   double truncated = 0;
   double truth_m = 0, center_m = 0, estimate_m = 0, disparity = 0, score = 0;
+  double truth_occluded_percent = 0;  // rays through the 2D box that hit another box first
+  bool truth_hidden = false;          // no ray sees the box first: the truth is its hidden surface
   bool matched = false;
   std::string reason;
 };
 
-int eval_kitti(const std::string& dir, const stereo::MatchOptions& match, bool per_object) {
+int eval_kitti(const std::string& dir, const stereo::MatchOptions& match, bool occlusion,
+               bool per_object) {
   const fs::path root(dir);
   if (!fs::exists(root / "label_2")) {
     std::cerr << "camruler eval stereo: " << dir << " has no label_2 folder (KITTI layout)\n";
@@ -180,17 +159,33 @@ int eval_kitti(const std::string& dir, const stereo::MatchOptions& match, bool p
     const double f = p2(0, 0);
     const double baseline_m = (p2(0, 3) - p3(0, 3)) / f;
     const stereo::DistanceModel model = stereo::DistanceModel::pinhole(f, baseline_m * 1000);
-    for (const KittiObject& o : read_kitti_labels((root / "label_2" / (id + ".txt")).string())) {
+    const std::vector<KittiObject> objects =
+        read_kitti_labels((root / "label_2" / (id + ".txt")).string());
+    const std::vector<stereo::UprightBox> boxes = boxes_in_camera2(objects, p2);
+    std::vector<cv::Rect2d> boxes_in_left;
+    for (const KittiObject& o : objects) boxes_in_left.push_back(o.box);
+    const std::vector<stereo::StereoMatch> matches =
+        occlusion ? stereo::match_boxes_in_right(lg, rg, boxes_in_left, match) : [&] {
+          std::vector<stereo::StereoMatch> v;
+          for (const cv::Rect2d& b : boxes_in_left)
+            v.push_back(stereo::match_in_right(lg, rg, b, match));
+          return v;
+        }();
+    for (size_t i = 0; i < objects.size(); ++i) {
+      const KittiObject& o = objects[i];
       KittiRow row;
       row.frame = id;
       row.type = o.type;
       row.occluded = o.occluded;
       row.truncated = o.truncated;
-      row.center_m = o.location[2] + p2(2, 3);
-      const auto truth = visible_surface_depth(o, p2);
-      if (!truth) continue;
-      row.truth_m = *truth;
-      const stereo::StereoMatch m = stereo::match_in_right(lg, rg, o.box, match);
+      row.center_m = boxes[i].bottom_centre_in_camera[2];
+      const stereo::VisibleSurface truth =
+          stereo::visible_surface_depth(boxes, i, o.box, f, p2(1, 1), p2(0, 2), p2(1, 2));
+      if (!truth.depth) continue;
+      row.truth_m = *truth.depth;
+      row.truth_occluded_percent = 100.0 * truth.rays_occluded / std::max(1, truth.rays_hit);
+      row.truth_hidden = truth.hidden;
+      const stereo::StereoMatch& m = matches[i];
       row.matched = m.matched;
       row.reason = m.reason;
       row.score = m.score;
@@ -208,19 +203,23 @@ int eval_kitti(const std::string& dir, const stereo::MatchOptions& match, bool p
             << " labelled objects, left boxes from label_2, NCC method "
             << stereo::match_method_name(match.method) << ", pinhole Z = f B / d\n";
   if (per_object) {
-    std::cout
-        << "frame   type        occ trunc  truth_m centre_m estimate_m disparity score acc%\n";
+    // occl%: share of the rays through the 2D box that hit another labelled box first (left out
+    // of the truth); an H marks a box the labels say is hidden entirely.
+    std::cout << "frame   type        occ trunc occl%  truth_m centre_m estimate_m disparity "
+                 "score   acc%\n";
     for (const KittiRow& r : rows) {
-      std::cout << r.frame << "  " << r.type
-                << std::string(std::max<size_t>(1, 12 - r.type.size()), ' ') << r.occluded << "   "
-                << fixed(r.truncated, 2) << "  " << fixed(r.truth_m, 2) << "    "
-                << fixed(r.center_m, 2) << "     ";
-      if (r.matched)
-        std::cout << fixed(r.estimate_m, 2) << "      " << fixed(r.disparity, 2) << "     "
-                  << fixed(r.score, 2) << "  "
-                  << fixed(stereo::accuracy_percent(r.estimate_m, r.truth_m), 1) << "\n";
-      else
+      char line[160];
+      std::snprintf(line, sizeof line, "%-7s %-11s %-3d %5.2f %4.0f%s %8.2f %8.2f ",
+                    r.frame.c_str(), r.type.c_str(), r.occluded, r.truncated,
+                    r.truth_occluded_percent, r.truth_hidden ? "H" : " ", r.truth_m, r.center_m);
+      std::cout << line;
+      if (r.matched) {
+        std::snprintf(line, sizeof line, "%10.2f %9.2f %5.2f %6.1f\n", r.estimate_m, r.disparity,
+                      r.score, stereo::accuracy_percent(r.estimate_m, r.truth_m));
+        std::cout << line;
+      } else {
         std::cout << "unmatched: " << r.reason << "\n";
+      }
     }
   }
   std::map<std::string, std::vector<double>> by_class;
@@ -424,6 +423,9 @@ RunFn setup_eval_stereo(CLI::App& sub) {
   sub.add_option("--method", o->method, "NCC matching on KITTI: patches or box (the paper's)")
       ->capture_default_str();
   sub.add_flag("--per-object", o->per_object, "print every KITTI object");
+  sub.add_flag("--no-occlusion", o->no_occlusion,
+               "KITTI: match each box on its own, without leaving out the overlap with boxes in "
+               "front of it");
   sub.add_flag("--synthetic", o->synthetic, "the paper's tables on generated stereo scenes");
   sub.add_option("--seed", o->seed, "seed of the generated scenes")->capture_default_str();
   return [o] {
@@ -457,7 +459,7 @@ RunFn setup_eval_stereo(CLI::App& sub) {
         std::cerr << "camruler eval stereo: " << kitti << " does not exist\n";
         return int(kExitInput);
       }
-      rc = std::max(rc, eval_kitti(kitti, match, o->per_object));
+      rc = std::max(rc, eval_kitti(kitti, match, !o->no_occlusion, o->per_object));
     }
     if (!middlebury.empty()) {
       if (!fs::exists(middlebury)) {

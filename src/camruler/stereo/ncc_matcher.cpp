@@ -114,10 +114,38 @@ double stddev_of(const cv::Mat& m) {
   return sd[0];
 }
 
+// The left-right check: the right image's patch at its match, searched back along the left
+// image's rows over the same disparities, must land where it came from (within tolerance_px).
+// A small patch can correlate well with some other stretch of the row; that match rarely
+// correlates best back with its origin.
+bool back_match_agrees(const cv::Mat& left, const cv::Mat& right, const cv::Rect& patch_in_left,
+                       double x_in_right, double dmin, double dmax, int band, double tolerance_px) {
+  const int xr = int(std::lround(x_in_right));
+  const int yr = patch_in_left.y;
+  const cv::Rect r(xr, yr, patch_in_left.width, patch_in_left.height);
+  if ((r & cv::Rect(0, 0, right.cols, right.rows)) != r) return false;
+  const int x_lo = std::max(0, xr + int(std::floor(dmin)));
+  const int x_hi = std::min(left.cols - r.width, xr + int(std::ceil(dmax)));
+  const int y_lo = std::max(0, yr - band), y_hi = std::min(left.rows - r.height, yr + band);
+  if (x_hi < x_lo || y_hi < y_lo) return false;
+  const cv::Rect strip(x_lo, y_lo, x_hi - x_lo + r.width, y_hi - y_lo + r.height);
+  cv::Mat result;
+  cv::matchTemplate(left(strip), right(r), result, cv::TM_CCOEFF_NORMED);
+  cv::Point at;
+  cv::minMaxLoc(result, nullptr, nullptr, nullptr, &at);
+  return std::abs(x_lo + at.x - patch_in_left.x) <= tolerance_px;
+}
+
 }  // namespace
 
 StereoMatch match_in_right(const cv::Mat& left_gray, const cv::Mat& right_gray,
                            const cv::Rect2d& box_in_left, const MatchOptions& options) {
+  return match_in_right(left_gray, right_gray, box_in_left, options, {});
+}
+
+StereoMatch match_in_right(const cv::Mat& left_gray, const cv::Mat& right_gray,
+                           const cv::Rect2d& box_in_left, const MatchOptions& options,
+                           const std::vector<cv::Rect2d>& hidden_in_left) {
   StereoMatch match;
   CV_Assert(left_gray.type() == CV_8UC1 && right_gray.type() == CV_8UC1);
   const cv::Rect2d image(0, 0, left_gray.cols, left_gray.rows);
@@ -135,8 +163,15 @@ StereoMatch match_in_right(const cv::Mat& left_gray, const cv::Mat& right_gray,
                    std::max(4, int(std::lround(visible.height))));
   const cv::Rect templ = t & cv::Rect(0, 0, left_gray.cols, left_gray.rows);
   const double dmin = options.min_disparity_px;
-  const double dmax = options.max_disparity_px > 0 ? options.max_disparity_px : double(templ.x);
-  if (dmax < dmin || (options.max_disparity_px <= 0 && templ.x <= std::max(0.0, dmin))) {
+  const double dmax =
+      options.max_disparity_px > 0
+          ? options.max_disparity_px
+          : double(options.method == MatchMethod::kWholeBox ? templ.x : templ.x + templ.width);
+  // Patches: the part of the box that lies further right than the disparity still shows in the
+  // right image (an object cut off by the left image's left edge), each patch searches up to
+  // its own x.
+  const bool whole = options.method == MatchMethod::kWholeBox;
+  if (dmax < dmin || (whole && options.max_disparity_px <= 0 && templ.x <= std::max(0.0, dmin))) {
     // At the left image's left edge an object lies further left in the right image.
     match.reason = "the object leaves the right image";
     return match;
@@ -167,40 +202,71 @@ StereoMatch match_in_right(const cv::Mat& left_gray, const cv::Mat& right_gray,
     row_offset = peak.y_sub - templ.y;
     match.disparity_paper_px = std::abs(double(templ.x - peak.x_int));
   } else {
+    // The patch size comes from the whole box; where nearer objects hide much of it, smaller
+    // patches (down to 7 px), overlapping by half, cover the strip that is left.
     const int grid = std::max(1, options.patch_grid);
     const double inner_w = templ.width * options.inner_fraction;
     const double inner_h = templ.height * options.inner_fraction;
+    const cv::Rect inner(int(std::lround(templ.x + (templ.width - inner_w) / 2)),
+                         int(std::lround(templ.y + (templ.height - inner_h) / 2)),
+                         std::max(1, int(inner_w)), std::max(1, int(inner_h)));
+    cv::Mat visible_mask(templ.size(), CV_8U, cv::Scalar(255));
+    for (const cv::Rect2d& h : hidden_in_left) {
+      const cv::Rect hr(int(std::floor(h.x)) - templ.x, int(std::floor(h.y)) - templ.y,
+                        int(std::ceil(h.x + h.width)) - int(std::floor(h.x)),
+                        int(std::ceil(h.y + h.height)) - int(std::floor(h.y)));
+      const cv::Rect clipped = hr & cv::Rect(0, 0, templ.width, templ.height);
+      if (clipped.area() > 0) visible_mask(clipped).setTo(0);
+    }
     const int cells = std::max(1, std::min(grid, int(std::min(inner_w, inner_h) / 7)));
-    const int pw = std::max(7, int(inner_w / cells)), ph = std::max(7, int(inner_h / cells));
-    const double x0 = templ.x + (templ.width - inner_w) / 2,
-                 y0 = templ.y + (templ.height - inner_h) / 2;
+    int pw = std::max(7, int(inner_w / cells)), ph = std::max(7, int(inner_h / cells));
+    std::vector<cv::Rect> patches;
+    for (;;) {
+      patches.clear();
+      const bool full = pw * cells <= inner.width + 1 && hidden_in_left.empty();
+      const int sx = full ? pw : std::max(3, pw / 2), sy = full ? ph : std::max(3, ph / 2);
+      for (int y = inner.y; y + ph <= inner.y + inner.height + sy / 2; y += sy)
+        for (int x = inner.x; x + pw <= inner.x + inner.width + sx / 2; x += sx) {
+          const cv::Rect p = cv::Rect(x, y, pw, ph) & templ;
+          if (p.width < 5 || p.height < 5) continue;
+          const int seen = cv::countNonZero(visible_mask(p - templ.tl()));
+          if (seen < 0.9 * p.area()) continue;  // mostly a nearer object's pixels
+          patches.push_back(p);
+        }
+      // Without hidden parts the box's own grid stands: small patches on a small box match
+      // anywhere along the row.
+      if (patches.size() >= 9 || hidden_in_left.empty() || (pw <= 7 && ph <= 7)) break;
+      pw = std::max(7, pw * 2 / 3);
+      ph = std::max(7, ph * 2 / 3);
+    }
     // The whole box's match, background and all, is near the object's disparity: the patches
     // search around it rather than along the whole row (several times faster on wide images).
     double patch_dmin = dmin, patch_dmax = dmax;
     if (options.patch_range_from_box) {
-      const Peak whole = match_rect(left_gray, right_gray, templ, dmin, dmax, options.band_px,
-                                    options.coarse_above_px);
-      if (whole.ok && whole.score >= 0.3) {
-        const double d = templ.x - whole.x_sub;
+      const Peak whole_peak = match_rect(left_gray, right_gray, templ, dmin, dmax, options.band_px,
+                                         options.coarse_above_px);
+      if (whole_peak.ok && whole_peak.score >= 0.3) {
+        const double d = templ.x - whole_peak.x_sub;
         patch_dmin = std::max(dmin, 0.5 * d - 4);
         patch_dmax = std::min(dmax, 1.6 * d + 8);
       }
     }
     std::vector<double> disparities, scores, rows;
-    for (int j = 0; j < cells; ++j)
-      for (int i = 0; i < cells; ++i) {
-        cv::Rect p(int(x0 + i * inner_w / cells), int(y0 + j * inner_h / cells), pw, ph);
-        p &= templ;
-        if (p.width < 5 || p.height < 5) continue;
-        if (stddev_of(left_gray(p)) < options.min_patch_stddev) continue;
-        const Peak peak =
-            match_rect(left_gray, right_gray, p, patch_dmin, std::min(patch_dmax, double(p.x)),
-                       options.band_px, options.coarse_above_px);
-        if (!peak.ok || peak.score < options.min_score) continue;
-        disparities.push_back(p.x - peak.x_sub);
-        scores.push_back(peak.score);
-        rows.push_back(peak.y_sub - p.y);
-      }
+    for (const cv::Rect& p : patches) {
+      if (stddev_of(left_gray(p)) < options.min_patch_stddev) continue;
+      const double reach = std::min(patch_dmax, double(p.x));
+      if (reach <= patch_dmin) continue;  // this patch leaves the right image
+      const Peak peak = match_rect(left_gray, right_gray, p, patch_dmin, reach, options.band_px,
+                                   options.coarse_above_px);
+      if (!peak.ok || peak.score < options.min_score) continue;
+      if (options.left_right_check &&
+          !back_match_agrees(left_gray, right_gray, p, peak.x_sub, patch_dmin, patch_dmax,
+                             options.band_px, 1.0))
+        continue;
+      disparities.push_back(p.x - peak.x_sub);
+      scores.push_back(peak.score);
+      rows.push_back(peak.y_sub - p.y);
+    }
     if (disparities.size() < 3) {
       match.reason = "too few patches of the box matched above the score gate";
       return match;

@@ -16,6 +16,7 @@
 
 #include <limits>
 #include <string>
+#include <vector>
 
 namespace camruler::stereo {
 
@@ -34,13 +35,16 @@ struct MatchOptions {
   // kPatches: a patch_grid x patch_grid grid over the central inner_fraction of the box.
   int patch_grid = 6;
   double inner_fraction = 0.8;
-  double min_patch_stddev = 4.0;
+  double min_patch_stddev = 4.0;  // grey levels; flatter patches match anywhere and are skipped
+  // kPatches: a patch counts only when its match, searched back in the left image, returns to
+  // it within 1 px (the left-right consistency check; rejects ambiguous small patches).
+  bool left_right_check = true;
   // kPatches: the disparity reported is this quantile of the patches in the mode's cluster.
   double foreground_quantile = 0.75;
   // kPatches: search the patches within [0.5 d - 4, 1.6 d + 8] px of the whole box's disparity d
   // (when the whole box matches with a score of at least 0.3), else along the whole range.
   // Faster, but wrong when the background dominates the box and pulls d far off.
-  bool patch_range_from_box = false;  // grey levels; flatter patches match anywhere and are skipped
+  bool patch_range_from_box = false;
   // Templates larger than this (px) are first matched on a reduced pyramid level, then refined
   // at full resolution around the coarse peak (same result on textured objects, much faster).
   int coarse_above_px = 48;
@@ -60,6 +64,13 @@ struct StereoMatch {
 // left_gray and right_gray: CV_8UC1 of the same size; box_in_left in left pixels.
 StereoMatch match_in_right(const cv::Mat& left_gray, const cv::Mat& right_gray,
                            const cv::Rect2d& box_in_left, const MatchOptions& options = {});
+
+// kPatches only: hidden_in_left are left-image regions that show nearer objects (their boxes,
+// see box_occlusion.h); patches mostly inside them are not matched, so an occluded object is
+// measured on what shows of it, not at its occluder's depth.
+StereoMatch match_in_right(const cv::Mat& left_gray, const cv::Mat& right_gray,
+                           const cv::Rect2d& box_in_left, const MatchOptions& options,
+                           const std::vector<cv::Rect2d>& hidden_in_left);
 
 // Sub-pixel offset of a peak from three samples around it (left, centre, right), in (-0.5, 0.5).
 double parabolic_peak_offset(double before, double at, double after);
