@@ -201,4 +201,127 @@ inline std::vector<uint8_t> fake_decoded_head(int size = 32) {
   return b.bytes();
 }
 
+// Options for fake_yolo_segment.
+struct FakeYoloSegmentSpec {
+  int64_t opset = 12;  // as FakeYoloSpec
+  int size = 128;      // the export's input side (a multiple of 32)
+  std::string task = "segment";
+  bool with_metadata = true;
+};
+
+// A model shaped like an Ultralytics YOLOv8-seg export (Segment head) with nc = 2, reg_max = 2,
+// nm = 2: per level (strides 8, 16, 32) the feature is the mean of its s x s input patch (one
+// channel); the box Conv gives each box exactly its cell (uniform DFL bins), the class Conv
+// fires class 0 only at stride 32 with logit 20 * mean - 5 (score > 0.25 when over a fifth of the
+// cell is white). Segment parts, named as Ultralytics names them:
+//  - proto: level 0's feature through a ConvTranspose 2x2 stride 2 (stride 4) and a 1x1 Conv:
+//    channel 0 = 20 * m8 - 10 (+10 where the 8 x 8 patch is white, -10 where black), channel
+//    1 = 1; output1 [1, 2, S/4, S/4]. (Ultralytics ends with SiLU; left out so that white and
+//    black give opposite logits and the mask edges fall exactly on the patch edges.)
+//  - cv4.i (mask coefficients): a 1x1 Conv of the level's feature; at stride 32
+//    (40 * m32 - 5, 0), so a cell with a quarter or more white has its white patches as mask
+//    and a black cell would have the inverse; at strides 8 and 16 (-1, 0), the inverse mask.
+//  - output0 = Concat(decoded boxes and scores, coefficients) [1, 4 + 2 + 2, anchors], with the
+//    same baked decode (fixed Reshape, broadcast Mul) that OpenCV 4.6 cannot run.
+inline std::vector<uint8_t> fake_yolo_segment(const FakeYoloSegmentSpec& spec) {
+  constexpr int kRegMax = 2, kClasses = 2, kMasks = 2;
+  OnnxBuilder b(spec.opset);
+  if (spec.with_metadata) {
+    b.metadata("task", spec.task);
+    b.metadata("stride", "32");
+    b.metadata("imgsz", "[" + std::to_string(spec.size) + ", " + std::to_string(spec.size) + "]");
+    b.metadata("names", "{0: 'top', 1: 'side'}");
+  }
+  b.input("images", {1, 3, spec.size, spec.size});
+  const int strides[] = {8, 16, 32};
+  for (int l = 0; l < 3; ++l) {
+    const int s = strides[l];
+    const std::string L = std::to_string(l);
+    b.floats("feat_w" + L, {1, 3, s, s}, std::vector<float>(3 * s * s, 1.0f / (3 * s * s)));
+    auto* conv = b.node("Conv", {"images", "feat_w" + L}, {"feat" + L});
+    OnnxBuilder::attr(conv, "kernel_shape", std::vector<int64_t>{s, s});
+    OnnxBuilder::attr(conv, "strides", std::vector<int64_t>{s, s});
+  }
+  // Segment.proto on the finest feature.
+  b.floats("up_w", {1, 1, 2, 2}, {1, 1, 1, 1});
+  auto* up = b.node("ConvTranspose", {"feat0", "up_w"},
+                    {"/model.22/proto/upsample/ConvTranspose_output_0"});
+  up->set_name("/model.22/proto/upsample/ConvTranspose");
+  OnnxBuilder::attr(up, "kernel_shape", std::vector<int64_t>{2, 2});
+  OnnxBuilder::attr(up, "strides", std::vector<int64_t>{2, 2});
+  b.floats("proto_w", {kMasks, 1, 1, 1}, {20.0f, 0.0f});
+  b.floats("proto_b", {kMasks}, {-10.0f, 1.0f});
+  auto* pc =
+      b.node("Conv", {"/model.22/proto/upsample/ConvTranspose_output_0", "proto_w", "proto_b"},
+             {"output1"});
+  pc->set_name("/model.22/proto/cv3/conv/Conv");
+  OnnxBuilder::attr(pc, "kernel_shape", std::vector<int64_t>{1, 1});
+  // Segment.cv4: per-level mask coefficients, flattened and joined on axis 2.
+  std::vector<std::string> coeff_flat;
+  for (int l = 0; l < 3; ++l) {
+    const std::string L = std::to_string(l);
+    const std::string name = "/model.22/cv4." + L + "/cv4." + L + ".2/Conv";
+    b.floats("mc_w" + L, {kMasks, 1, 1, 1},
+             l == 2 ? std::vector<float>{40, 0} : std::vector<float>{0, 0});
+    b.floats("mc_b" + L, {kMasks}, l == 2 ? std::vector<float>{-5, 0} : std::vector<float>{-1, 0});
+    auto* mc = b.node("Conv", {"feat" + L, "mc_w" + L, "mc_b" + L}, {name + "_output_0"});
+    mc->set_name(name);
+    OnnxBuilder::attr(mc, "kernel_shape", std::vector<int64_t>{1, 1});
+    b.ints("mc_shape" + L, {1, kMasks, -1});
+    b.node("Reshape", {name + "_output_0", "mc_shape" + L}, {"mc_flat" + L});
+    coeff_flat.push_back("mc_flat" + L);
+  }
+  auto* coeffs = b.node("Concat", {coeff_flat[0], coeff_flat[1], coeff_flat[2]},
+                        {"/model.22/Concat_output_0"});
+  OnnxBuilder::attr(coeffs, "axis", 2);
+  // Detect head and its baked decode, as in fake_yolo_detect.
+  int64_t anchors = 0;
+  std::vector<std::string> flat;
+  for (int l = 0; l < 3; ++l) {
+    const int s = strides[l];
+    const std::string L = std::to_string(l),
+                      cat_name = "/model.22/Concat_" + std::to_string(l + 1) + "_output_0";
+    b.floats("box_w" + L, {4 * kRegMax, 1, 1, 1}, std::vector<float>(4 * kRegMax, 0.0f));
+    b.floats("box_b" + L, {4 * kRegMax}, std::vector<float>(4 * kRegMax, 0.0f));
+    auto* box = b.node("Conv", {"feat" + L, "box_w" + L, "box_b" + L}, {"box" + L});
+    OnnxBuilder::attr(box, "kernel_shape", std::vector<int64_t>{1, 1});
+    b.floats("cls_w" + L, {kClasses, 1, 1, 1}, {l == 2 ? 20.0f : 0.0f, 0.0f});
+    b.floats("cls_b" + L, {kClasses}, {l == 2 ? -5.0f : -15.0f, -15.0f});
+    auto* cls = b.node("Conv", {"feat" + L, "cls_w" + L, "cls_b" + L}, {"cls" + L});
+    OnnxBuilder::attr(cls, "kernel_shape", std::vector<int64_t>{1, 1});
+    auto* cat = b.node("Concat", {"box" + L, "cls" + L}, {cat_name});
+    OnnxBuilder::attr(cat, "axis", 1);
+    b.ints("flat_shape" + L, {1, 4 * kRegMax + kClasses, -1});
+    b.node("Reshape", {cat_name, "flat_shape" + L}, {"flat" + L});
+    flat.push_back("flat" + L);
+    anchors += int64_t(spec.size / s) * (spec.size / s);
+  }
+  auto* joined = b.node("Concat", {flat[0], flat[1], flat[2]}, {"joined"});
+  OnnxBuilder::attr(joined, "axis", 2);
+  onnx::NodeProto* split = nullptr;
+  if (spec.opset >= 13) {
+    b.ints("split_sizes", {4 * kRegMax, kClasses});
+    split = b.node("Split", {"joined", "split_sizes"}, {"dfl", "logits"});
+  } else {
+    split = b.node("Split", {"joined"}, {"dfl", "logits"});
+    OnnxBuilder::attr(split, "split", std::vector<int64_t>{4 * kRegMax, kClasses});
+  }
+  OnnxBuilder::attr(split, "axis", 1);
+  b.ints("bins_shape", {1, 4, kRegMax, anchors});
+  b.node("Reshape", {"dfl", "bins_shape"}, {"bins"});
+  auto* mean = b.node("ReduceMean", {"bins"}, {"dist"});
+  OnnxBuilder::attr(mean, "axes", std::vector<int64_t>{2});
+  OnnxBuilder::attr(mean, "keepdims", 0);
+  b.floats("anchor_strides", {1, anchors}, std::vector<float>(std::size_t(anchors), 8.0f));
+  b.node("Mul", {"dist", "anchor_strides"}, {"boxes"});
+  b.node("Sigmoid", {"logits"}, {"scores"});
+  auto* det = b.node("Concat", {"boxes", "scores"}, {"decoded"});
+  OnnxBuilder::attr(det, "axis", 1);
+  auto* out = b.node("Concat", {"decoded", "/model.22/Concat_output_0"}, {"output0"});
+  OnnxBuilder::attr(out, "axis", 1);
+  b.output("output0", {1, 4 + kClasses + kMasks, anchors});
+  b.output("output1", {1, kMasks, spec.size / 4, spec.size / 4});
+  return b.bytes();
+}
+
 }  // namespace camruler::detect::testing

@@ -203,6 +203,63 @@ void prune_to_outputs(GraphProto* g, const std::vector<std::string>& outputs) {
   }
 }
 
+// The Conv output that `tensor` flattens (Reshape or Flatten of a Conv); empty when it is not.
+std::string conv_through_reshape(const GraphProto& g, const GraphIndex& ix,
+                                 const std::string& tensor) {
+  auto r = ix.producer.find(tensor);
+  if (r == ix.producer.end()) return {};
+  const NodeProto& reshape = g.node(r->second);
+  if (reshape.op_type() != "Reshape" && reshape.op_type() != "Flatten") return {};
+  auto c = ix.producer.find(reshape.input(0));
+  if (c == ix.producer.end() || g.node(c->second).op_type() != "Conv") return {};
+  return reshape.input(0);
+}
+
+// The prototypes are the output of rank 4 ([N, nm, H/4, W/4]); the second one when undeclared.
+int proto_output_index(const GraphProto& g) {
+  for (int i = 0; i < g.output_size(); ++i) {
+    if (declared_dims(g.output(i)).size() == 4) return i;
+  }
+  return 1;
+}
+
+// Ultralytics Segment head: per level a Conv with nm outputs (cv4[i]) flattened by a Reshape into
+// one Concat(axis 2), later joined with the decoded boxes into output0; the prototypes (proto)
+// are the other output. Fills the segment fields of `out`; returns why not, or "".
+std::string find_mask_head(const GraphProto& g, const GraphIndex& ix, std::size_t levels,
+                           int proto_index, PreparedYoloGraph* out) {
+  for (const NodeProto& n : g.node()) {
+    const int64_t axis = int_attribute(n, "axis", 0);
+    if (n.op_type() != "Concat" || std::size_t(n.input_size()) != levels) continue;
+    if (axis != 2 && axis != -1) continue;
+    std::vector<std::string> convs;
+    for (const auto& in : n.input()) {
+      if (std::string c = conv_through_reshape(g, ix, in); !c.empty()) convs.push_back(c);
+    }
+    if (convs.size() == levels) {
+      out->mask_coeff_outputs = convs;
+      break;
+    }
+  }
+  if (out->mask_coeff_outputs.empty())
+    return "the model has no per-scale mask-coefficient convolutions: not a YOLOv8/YOLO11 "
+           "segment export";
+  out->num_masks = conv_out_channels(g, ix, out->mask_coeff_outputs[0]);
+  for (const auto& c : out->mask_coeff_outputs) {
+    if (out->num_masks <= 0 || conv_out_channels(g, ix, c) != out->num_masks)
+      return "the model's mask-coefficient convolutions disagree in their channel counts";
+  }
+  const auto& proto = g.output(proto_index);
+  const auto dims = declared_dims(proto);
+  if (!ix.producer.count(proto.name()) ||
+      (dims.size() == 4 && dims[1] > 0 && dims[1] != out->num_masks)) {
+    return "the model's second output " + dims_text(dims) + " is not the mask prototypes [N, " +
+           std::to_string(out->num_masks) + ", H/4, W/4]";
+  }
+  out->proto_output = proto.name();
+  return {};
+}
+
 void set_input_dims(onnx::ValueInfoProto* input, int height, int width) {
   auto* shape = input->mutable_type()->mutable_tensor_type()->mutable_shape();
   shape->clear_dim();
@@ -254,9 +311,11 @@ std::optional<std::vector<std::string>> parse_names_literal(const std::string& t
   return names;
 }
 
-std::optional<PreparedYoloGraph> prepare_yolo_graph(const std::vector<uint8_t>& bytes,
-                                                    int input_size, int input_height,
-                                                    std::string* error) {
+namespace {
+
+// Both tasks: `segment` false for detect exports (prepare_yolo_graph), true for segment exports.
+std::optional<PreparedYoloGraph> prepare_graph(const std::vector<uint8_t>& bytes, int input_size,
+                                               int input_height, bool segment, std::string* error) {
   auto fail = [&](const std::string& why) -> std::optional<PreparedYoloGraph> {
     if (error) *error = why;
     return std::nullopt;
@@ -281,9 +340,13 @@ std::optional<PreparedYoloGraph> prepare_yolo_graph(const std::vector<uint8_t>& 
   info.description = meta["description"];
   info.version = meta["version"];
   info.author = meta["author"];
-  if (!info.task.empty() && info.task != "detect") {
+  if (!segment && !info.task.empty() && info.task != "detect") {
     return fail("the model is a YOLO '" + info.task +
                 "' model; camruler's YOLO detector runs detect models only (task=detect)");
+  }
+  if (segment && !info.task.empty() && info.task != "segment") {
+    return fail("the model is a YOLO '" + info.task +
+                "' model; camruler's YOLO segmenter runs segment models only (task=segment)");
   }
   if (!meta["stride"].empty()) {
     const auto s = parse_int_list(meta["stride"]);
@@ -331,12 +394,18 @@ std::optional<PreparedYoloGraph> prepare_yolo_graph(const std::vector<uint8_t>& 
     info.model_input_height = in_dims[2] > 0 ? int(in_dims[2]) : 640;
     info.model_input_width = in_dims[3] > 0 ? int(in_dims[3]) : 640;
   }
-  if (g->output_size() != 1) {
+  if (!segment && g->output_size() != 1) {
     return fail("the model has " + std::to_string(g->output_size()) +
                 " outputs; a YOLO detect export has one (segment and pose models are not "
                 "supported)");
   }
-  const auto out_dims = declared_dims(g->output(0));
+  if (segment && g->output_size() != 2) {
+    return fail("the model has " + std::to_string(g->output_size()) +
+                " output(s); a YOLO segment export has two (detections with mask coefficients, "
+                "and mask prototypes)");
+  }
+  const int proto_index = segment ? proto_output_index(*g) : -1;
+  const auto out_dims = declared_dims(g->output(segment ? 1 - proto_index : 0));
 
   const std::vector<int> head = find_head_concats(*g, ix);
   if (!head.empty()) {
@@ -356,9 +425,17 @@ std::optional<PreparedYoloGraph> prepare_yolo_graph(const std::vector<uint8_t>& 
     }
     info.reg_max = box_ch / 4;
     out.num_classes = cls_ch;
-    if (out_dims.size() == 3 && out_dims[1] > 0 && out_dims[1] != 4 + cls_ch) {
+    if (segment) {
+      const std::string why = find_mask_head(*g, ix, head.size(), proto_index, &out);
+      if (!why.empty()) return fail(why);
+      if (out.num_masks == box_ch + cls_ch)
+        return fail("the model's mask coefficients and detect head have the same channel count (" +
+                    std::to_string(out.num_masks) + "), so their outputs cannot be told apart");
+    }
+    if (out_dims.size() == 3 && out_dims[1] > 0 && out_dims[1] != 4 + cls_ch + out.num_masks) {
       return fail("the model's output is " + dims_text(out_dims) + ", not [N, 4 + " +
-                  std::to_string(cls_ch) + ", anchors]: an unsupported YOLO architecture");
+                  std::to_string(cls_ch) + (segment ? " + " + std::to_string(out.num_masks) : "") +
+                  ", anchors]: an unsupported YOLO architecture");
     }
     for (int h : head) info.head_outputs.push_back(g->node(h).output(0));
     const int side = input_size > 0 ? input_size : 0;
@@ -372,7 +449,14 @@ std::optional<PreparedYoloGraph> prepare_yolo_graph(const std::vector<uint8_t>& 
                   "stride " +
                   std::to_string(info.max_stride));
     }
-    prune_to_outputs(g, info.head_outputs);
+    std::vector<std::string> cut = info.head_outputs;
+    cut.insert(cut.end(), out.mask_coeff_outputs.begin(), out.mask_coeff_outputs.end());
+    if (segment) cut.push_back(out.proto_output);
+    prune_to_outputs(g, cut);
+  } else if (segment) {
+    return fail(
+        "the model is not a YOLOv8/YOLO11 segment export: no per-scale detect head was "
+        "found");
   } else {
     // No per-scale head: accept an output that is already decoded, [N, 4 + nc, anchors].
     // More anchors than channels: [1, 25200, 85] (YOLOv5, with objectness) is not this layout.
@@ -415,6 +499,20 @@ std::optional<PreparedYoloGraph> prepare_yolo_graph(const std::vector<uint8_t>& 
     return fail("the rewritten model could not be serialized");
   }
   return out;
+}
+
+}  // namespace
+
+std::optional<PreparedYoloGraph> prepare_yolo_graph(const std::vector<uint8_t>& bytes,
+                                                    int input_size, int input_height,
+                                                    std::string* error) {
+  return prepare_graph(bytes, input_size, input_height, false, error);
+}
+
+std::optional<PreparedYoloGraph> prepare_yolo_segment_graph(const std::vector<uint8_t>& bytes,
+                                                            int input_size, int input_height,
+                                                            std::string* error) {
+  return prepare_graph(bytes, input_size, input_height, true, error);
 }
 
 }  // namespace camruler::detect
