@@ -1,0 +1,140 @@
+// Top faces and sides from a two-class segmentation model's instances (plane/model_faces.h), on
+// hand-made masks.
+#include "camruler/plane/model_faces.h"
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+namespace camruler::plane {
+namespace {
+
+// An instance whose mask is `r` (image pixels), in a roi grown by 3 px as the segmenter's are.
+detect::SegmentedDetection instance(int class_id, const cv::Rect& r, float score = 0.9f) {
+  detect::SegmentedDetection s;
+  s.detection.box_in_image = cv::Rect2d(r);
+  s.detection.class_id = class_id;
+  s.detection.score = score;
+  s.mask.roi_in_image = cv::Rect(r.x - 3, r.y - 3, r.width + 6, r.height + 6);
+  s.mask.mask = cv::Mat::zeros(s.mask.roi_in_image.size(), CV_8U);
+  s.mask.mask(cv::Rect(3, 3, r.width, r.height)).setTo(255);
+  return s;
+}
+
+// The object's mask `m` (over its box) as a full image.
+cv::Mat in_image(const cv::Mat& m, const cv::Rect& box, cv::Size size = {200, 200}) {
+  cv::Mat full = cv::Mat::zeros(size, CV_8U);
+  m.copyTo(full(box));
+  return full;
+}
+
+cv::Mat rect_mask(const cv::Rect& r, cv::Size size = {200, 200}) {
+  cv::Mat m = cv::Mat::zeros(size, CV_8U);
+  m(r).setTo(255);
+  return m;
+}
+
+TEST(ModelFaces, ClassesByNameOrByIdForTwoClassModels) {
+  const ModelFacesOptions o;
+  auto c = face_classes({"top", "sides"}, o);
+  ASSERT_TRUE(c);
+  EXPECT_EQ(c->top, 0);
+  EXPECT_EQ(c->side, 1);
+  EXPECT_TRUE(c->by_name);
+  c = face_classes({"Side", "box", "Top_Face"}, o);
+  ASSERT_TRUE(c);
+  EXPECT_EQ(c->top, 2);
+  EXPECT_EQ(c->side, 0);
+  c = face_classes({"a", "b"}, o);
+  ASSERT_TRUE(c);
+  EXPECT_EQ(c->top, 0);
+  EXPECT_EQ(c->side, 1);
+  EXPECT_FALSE(c->by_name);
+  EXPECT_FALSE(face_classes({"person", "car", "truck"}, o));
+  EXPECT_FALSE(face_classes({"top"}, o));
+}
+
+TEST(ModelFaces, EachSideGoesToTheTopItTouchesOrOverlapsMost) {
+  // Object A: top (20, 20, 40, 20), a side just below it (touching, no overlap) and one to its
+  // right overlapping it by 2 columns. Object B: top (120, 100, 30, 30), its side below reaching
+  // up 5 rows into it. A stray side far from both tops.
+  const cv::Rect top_a(20, 20, 40, 20), below_a(20, 40, 40, 15), right_a(58, 22, 10, 30);
+  const cv::Rect top_b(120, 100, 30, 30), below_b(120, 125, 30, 20), stray(170, 10, 10, 10);
+  const std::vector<detect::SegmentedDetection> instances = {
+      instance(0, top_a, 0.8f), instance(1, below_a), instance(0, top_b, 0.7f),
+      instance(1, right_a),     instance(1, below_b), instance(1, stray)};
+  const ModelFacesReport r = pair_faces(instances, {0, 1, true}, {});
+  ASSERT_EQ(r.objects.size(), 2u);
+  EXPECT_EQ(r.unpaired_sides, 1);
+  const ModelFaces& a = r.objects[0];
+  EXPECT_EQ(a.side_instances, 2);
+  EXPECT_FLOAT_EQ(a.score, 0.8f);
+  EXPECT_EQ(a.box_in_image, top_a | below_a | right_a);
+  EXPECT_EQ(cv::countNonZero(in_image(a.top_mask, a.box_in_image) ^ rect_mask(top_a)), 0);
+  // The overlap stays with the top.
+  const cv::Mat sides_a = (rect_mask(below_a) | rect_mask(right_a)) & ~rect_mask(top_a);
+  EXPECT_EQ(cv::countNonZero(in_image(a.side_mask, a.box_in_image) ^ sides_a), 0);
+  const ModelFaces& b = r.objects[1];
+  EXPECT_EQ(b.side_instances, 1);
+  EXPECT_EQ(cv::countNonZero(b.side_mask), 30 * 15);  // 20 rows minus the 5 under the top
+}
+
+TEST(ModelFaces, ASideBetweenTwoTopsGoesToTheOneItTouchesMore) {
+  // The side touches top 1 along 30 columns and top 2 along 10 rows.
+  const cv::Rect top1(10, 10, 30, 20), top2(45, 30, 20, 10), side(10, 31, 34, 10);
+  const auto r =
+      pair_faces({instance(0, top1), instance(0, top2), instance(1, side)}, {0, 1, true}, {});
+  ASSERT_EQ(r.objects.size(), 2u);
+  EXPECT_EQ(r.objects[0].side_instances, 1);
+  EXPECT_EQ(r.objects[1].side_instances, 0);
+  EXPECT_EQ(cv::countNonZero(r.objects[1].side_mask), 0);
+}
+
+TEST(ModelFaces, SpecksAreIgnored) {
+  const auto r = pair_faces(
+      {instance(0, {10, 10, 5, 5}), instance(0, {50, 50, 20, 20}), instance(1, {50, 70, 10, 2})},
+      {0, 1, true}, {});
+  ASSERT_EQ(r.objects.size(), 1u);  // the 25-px top is a speck, and so is the 20-px side
+  EXPECT_EQ(r.objects[0].box_in_image, cv::Rect(50, 50, 20, 20));
+  EXPECT_EQ(r.unpaired_sides, 0);
+}
+
+TEST(ModelFaces, EdgesComeFromTheModelsSplit) {
+  // Top above its side ("up" is -y): E_u is the top's bottom row without the silhouette's
+  // outline columns, E_l the outline more than 2 px below the top.
+  const auto r =
+      pair_faces({instance(0, {10, 10, 20, 10}), instance(1, {10, 20, 20, 10})}, {0, 1, true}, {});
+  ASSERT_EQ(r.objects.size(), 1u);
+  const FaceSegmentation f = face_segmentation_from_model(r.objects[0], {});
+  EXPECT_TRUE(f.has_visible_side) << f.note;
+  ASSERT_EQ(f.upper_edge.size(), 18u);
+  for (const cv::Point2d& p : f.upper_edge) EXPECT_EQ(p.y, 19);
+  ASSERT_FALSE(f.lower_edge.empty());
+  for (const cv::Point2d& p : f.lower_edge) EXPECT_GE(p.y, 22);
+  // Without a side: no visible side, said so.
+  const auto alone = pair_faces({instance(0, {10, 10, 20, 10})}, {0, 1, true}, {});
+  const FaceSegmentation g = face_segmentation_from_model(alone.objects[0], {});
+  EXPECT_FALSE(g.has_visible_side);
+  EXPECT_NE(g.note.find("no visible side"), std::string::npos);
+}
+
+TEST(ModelFaces, FoundObjectIsTheSilhouetteWithItsFlags) {
+  PlaneCalibration cal;  // 1 mm per pixel, squares over (0, 0)-(100, 100)
+  cal.image_size = {200, 200};
+  cal.board_size_mm = {100, 100};
+  const auto r = pair_faces({instance(0, {20, 20, 30, 20}), instance(1, {20, 40, 30, 10}),
+                             instance(0, {90, 150, 20, 20}), instance(0, {0, 120, 20, 20})},
+                            {0, 1, true}, {});
+  ASSERT_EQ(r.objects.size(), 3u);
+  const FoundObject inside = found_object_from_faces(r.objects[0], cal);
+  EXPECT_EQ(inside.box_in_image, cv::Rect(20, 20, 30, 30));
+  EXPECT_EQ(inside.area_px, 30 * 30);
+  EXPECT_EQ(cv::boundingRect(inside.contour), cv::Rect(20, 20, 30, 30));
+  EXPECT_FALSE(inside.touches_board_edge);
+  EXPECT_FALSE(inside.touches_image_border);
+  EXPECT_TRUE(found_object_from_faces(r.objects[1], cal).touches_board_edge);
+  EXPECT_FALSE(found_object_from_faces(r.objects[1], cal).touches_image_border);
+  EXPECT_TRUE(found_object_from_faces(r.objects[2], cal).touches_image_border);
+}
+
+}  // namespace
+}  // namespace camruler::plane
