@@ -115,6 +115,28 @@ TEST(PrototypeMasks, BoxOutsideTheInputGivesNoMask) {
   EXPECT_EQ(cv::countNonZero(p), 0);  // zero width
 }
 
+TEST(PrototypeMasks, RoiDecodeEqualsTheWholeImageResizes) {
+  // Random prototypes through a letterbox with padding on both axes' sides: the roi-only decode
+  // must give what cv::resize of the whole input map, unpadded, resized to the image gives.
+  std::mt19937 rng(11);
+  std::normal_distribution<float> n(0, 1);
+  const auto data = protos_of(4, 16, 16, [&](int, int, int) { return 3 * n(rng); });
+  const float coeffs[] = {0.8f, -0.5f, 0.3f, 1.1f};
+  for (cv::Size image : {cv::Size(300, 200), cv::Size(90, 170), cv::Size(40, 40)}) {
+    const Letterbox lb = letterbox_for(image, {64, 64});
+    const cv::Rect2d box(9.3, 14.7, 37.1, 30.2);
+    const PrototypeTensor protos{data.data(), 4, 16, 16};
+    cv::Mat reference;
+    const cv::Rect unpadded(lb.left, lb.top, lb.scaled_size.width, lb.scaled_size.height);
+    cv::resize(mask_probability_in_input(protos, coeffs, box, {64, 64})(unpadded), reference, image,
+               0, 0, cv::INTER_LINEAR);
+    const cv::Mat got = full_mask(instance_mask_in_image(protos, coeffs, box, lb), image);
+    const cv::Mat uncertain = cv::abs(reference - 0.5f) < 1e-4f;
+    EXPECT_EQ(cv::countNonZero(((reference > 0.5f) ^ got) & ~uncertain), 0) << image;
+    EXPECT_GT(cv::countNonZero(got), 0) << image;
+  }
+}
+
 TEST(PrototypeMasks, ResizeRoiEqualsCvResize) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> u(-1, 1);

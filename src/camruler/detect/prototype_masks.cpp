@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 namespace camruler::detect {
 namespace {
@@ -32,6 +34,42 @@ std::vector<Tap> linear_taps(int src_n, int dst_n, int from, int to) {
     taps.push_back({s, std::min(s + 1, src_n - 1), f});
   }
   return taps;
+}
+
+// `roi` of cv::resize(full, dst_size) where `part` is the region of `full` (of size full_size)
+// starting at `origin`; part must hold every source pixel the roi samples.
+cv::Mat resample(const cv::Mat& part, cv::Point origin, cv::Size full_size, cv::Size dst_size,
+                 const cv::Rect& roi) {
+  const auto xs = linear_taps(full_size.width, dst_size.width, roi.x, roi.x + roi.width);
+  const auto ys = linear_taps(full_size.height, dst_size.height, roi.y, roi.y + roi.height);
+  CV_Assert(xs.front().lo >= origin.x && xs.back().hi < origin.x + part.cols);
+  CV_Assert(ys.front().lo >= origin.y && ys.back().hi < origin.y + part.rows);
+  // Horizontal pass over the source rows the roi needs, then vertical, as cv::resize does.
+  const int row0 = ys.front().lo, row1 = ys.back().hi;
+  cv::Mat across(row1 - row0 + 1, roi.width, CV_32F);
+  for (int r = row0; r <= row1; ++r) {
+    const float* s = part.ptr<float>(r - origin.y) - origin.x;
+    float* d = across.ptr<float>(r - row0);
+    for (int x = 0; x < roi.width; ++x) {
+      const Tap& t = xs[std::size_t(x)];
+      d[x] = s[t.lo] * (1 - t.w) + s[t.hi] * t.w;
+    }
+  }
+  cv::Mat out(roi.size(), CV_32F);
+  for (int y = 0; y < roi.height; ++y) {
+    const Tap& t = ys[std::size_t(y)];
+    const float* a = across.ptr<float>(t.lo - row0);
+    const float* b = across.ptr<float>(t.hi - row0);
+    float* d = out.ptr<float>(y);
+    for (int x = 0; x < roi.width; ++x) d[x] = a[x] * (1 - t.w) + b[x] * t.w;
+  }
+  return out;
+}
+
+// The source pixels [first, last] that destination indices [from, to) sample.
+std::pair<int, int> source_span(int src_n, int dst_n, int from, int to) {
+  const auto taps = linear_taps(src_n, dst_n, from, to);
+  return {taps.front().lo, taps.back().hi};
 }
 
 }  // namespace
@@ -70,30 +108,9 @@ cv::Mat mask_probability_in_input(const PrototypeTensor& protos, const float* co
 }
 
 cv::Mat resize_linear_roi(const cv::Mat& src, cv::Size dst_size, const cv::Rect& roi) {
-  CV_Assert(src.type() == CV_32F && !src.empty());
+  CV_Assert(src.type() == CV_32F && !src.empty() && !roi.empty());
   CV_Assert((roi & cv::Rect(cv::Point(0, 0), dst_size)) == roi);
-  const auto xs = linear_taps(src.cols, dst_size.width, roi.x, roi.x + roi.width);
-  const auto ys = linear_taps(src.rows, dst_size.height, roi.y, roi.y + roi.height);
-  // Horizontal pass over the source rows the roi needs, then vertical, as cv::resize does.
-  const int row0 = ys.empty() ? 0 : ys.front().lo, row1 = ys.empty() ? 0 : ys.back().hi;
-  cv::Mat across(row1 - row0 + 1, roi.width, CV_32F);
-  for (int r = row0; r <= row1; ++r) {
-    const float* s = src.ptr<float>(r);
-    float* d = across.ptr<float>(r - row0);
-    for (int x = 0; x < roi.width; ++x) {
-      const Tap& t = xs[std::size_t(x)];
-      d[x] = s[t.lo] * (1 - t.w) + s[t.hi] * t.w;
-    }
-  }
-  cv::Mat out(roi.size(), CV_32F);
-  for (int y = 0; y < roi.height; ++y) {
-    const Tap& t = ys[std::size_t(y)];
-    const float* a = across.ptr<float>(t.lo - row0);
-    const float* b = across.ptr<float>(t.hi - row0);
-    float* d = out.ptr<float>(y);
-    for (int x = 0; x < roi.width; ++x) d[x] = a[x] * (1 - t.w) + b[x] * t.w;
-  }
-  return out;
+  return resample(src, {0, 0}, src.size(), dst_size, roi);
 }
 
 InstanceMask instance_mask_in_image(const PrototypeTensor& protos, const float* coeffs,
@@ -110,10 +127,15 @@ InstanceMask instance_mask_in_image(const PrototypeTensor& protos, const float* 
   const cv::Point br(int(std::ceil(box.br().x + margin)), int(std::ceil(box.br().y + margin)));
   out.roi_in_image = cv::Rect(tl, br) & image_rect;
   if (out.roi_in_image.empty()) return out;
-  const cv::Mat in_input =
-      mask_probability_in_input(protos, coeffs, box_in_input, lb.input_size)(unpadded);
-  const cv::Mat prob = resize_linear_roi(in_input, lb.image_size, out.roi_in_image);
-  out.mask = prob > 0.5f;
+  // Only the input pixels that the roi samples are upsampled (step 3), then resampled to the
+  // image (step 4): the same values as the two whole-image resizes, at a fraction of the memory.
+  const cv::Rect& r = out.roi_in_image;
+  const auto [x0, x1] = source_span(unpadded.width, lb.image_size.width, r.x, r.x + r.width);
+  const auto [y0, y1] = source_span(unpadded.height, lb.image_size.height, r.y, r.y + r.height);
+  const cv::Rect in_input(unpadded.x + x0, unpadded.y + y0, x1 - x0 + 1, y1 - y0 + 1);
+  const cv::Mat prob = mask_probability_in_prototypes(protos, coeffs, box_in_input, lb.input_size);
+  const cv::Mat part = resample(prob, {0, 0}, prob.size(), lb.input_size, in_input);
+  out.mask = resample(part, {x0, y0}, unpadded.size(), lb.image_size, r) > 0.5f;
   return out;
 }
 
