@@ -32,8 +32,9 @@ struct EvalLocateArgs {
   int boxes_max = 3;
   bool no_intrinsics = false;
   bool shadows = false;
-  int k = 200;
+  int k = 0;
   std::string anchor = "top";
+  std::string height = "edges";
   std::string finder = "sb";
   bool quiet = false;
   std::string dump;
@@ -75,14 +76,18 @@ int run_eval_locate(const EvalLocateArgs& a) {
   }
   if (a.images < 1 || a.images > 10000 || a.tilt_min < 0 || a.tilt_max > 60 ||
       a.tilt_min > a.tilt_max || a.height_min <= 0 || a.height_min > a.height_max ||
-      a.boxes_max < 1 || a.k < 1) {
+      a.boxes_max < 1 || a.k < 0) {
     std::cerr << "camruler eval locate: need 1 <= --images <= 10000, 0 <= --tilt-min <= --tilt-max "
-                 "<= 60, 0 < --height-min <= --height-max, --boxes >= 1 and --k >= 1.\n";
+                 "<= 60, 0 < --height-min <= --height-max, --boxes >= 1 and --k >= 0.\n";
     return kExitUsage;
   }
   const auto finder = plane::parse_board_finder(a.finder);
   if (!finder) {
     std::cerr << "camruler eval locate: --finder must be sb, classic or hough.\n";
+    return kExitUsage;
+  }
+  if (a.height != "edges" && a.height != "shift") {
+    std::cerr << "camruler eval locate: --height must be edges or shift.\n";
     return kExitUsage;
   }
   if (a.anchor != "top" && a.anchor != "half") {
@@ -97,16 +102,17 @@ int run_eval_locate(const EvalLocateArgs& a) {
   scene_options.cast_shadows = a.shadows;
   plane::LocateOptions locate_options;
   locate_options.k = a.k;
+  locate_options.height_from_edges = a.height == "edges";
   locate_options.anchor = a.anchor == "top" ? plane::CorrectionAnchor::kTopFace
                                             : plane::CorrectionAnchor::kSilhouetteHalf;
 
-  Sum naive, ratio, corrected, corrected_pose, cuboid, cuboid_reliable, pose_reliable, size_err,
-      height_err;
+  Sum naive, ratio, corrected, corrected_reliable, corrected_pose, cuboid, cuboid_reliable,
+      pose_reliable, size_err, height_err;
   int truths = 0, missed = 0, spurious = 0, no_board = 0, unreliable = 0;
   double locate_ms = 0;
   if (!a.quiet) {
     std::printf("%-5s %-3s %6s %6s | %-23s | %-23s | %-6s | %-23s | %s\n", "image", "obj", "tilt",
-                "h_mm", "naive dx dy err", "M-Calib dx dy err", "+pose", "cuboid dx dy err",
+                "h_mm", "naive dx dy err", "uniform V_ul dx dy err", "corr", "cuboid dx dy err",
                 "cuboid L W H err");
   }
   for (int i = 0; i < a.images; ++i) {
@@ -175,9 +181,10 @@ int run_eval_locate(const EvalLocateArgs& a) {
       naive.add(en);
       ratio.add(error_of(ob.ratio_center_mm, want));
       char corr[64] = "        -", cub[64] = "        -", dims[64] = "-";
-      if (ob.corrected_center_mm) {
-        const Errors e = error_of(*ob.corrected_center_mm, want);
+      if (ob.uniform_shift_center_mm) {
+        const Errors e = error_of(*ob.uniform_shift_center_mm, want);
         corrected.add(e);
+        if (ob.reliable) corrected_reliable.add(e);
         std::snprintf(corr, sizeof corr, "%7.2f %7.2f %7.2f", e.dx, e.dy, e.err);
       }
       char pose_err[32] = "     -";
@@ -213,10 +220,14 @@ int run_eval_locate(const EvalLocateArgs& a) {
       naive.n, a.images);
   std::printf("%-22s %8s %8s %8s %8s %5s\n", "method", "dx", "dy", "error", "worst", "n");
   std::cout << naive.row("naive (silhouette)") << ratio.row("naive, ratio r only")
-            << corrected.row("M-Calib (uniform V_ul)")
-            << corrected_pose.row("M-Calib + pose height") << cuboid.row("cuboid fit")
-            << pose_reliable.row("  +pose, reliable only")
+            << corrected.row("M-Calib uniform V_ul") << corrected_pose.row("M-Calib corrected")
+            << cuboid.row("cuboid fit") << corrected_reliable.row("  uniform, reliable only")
+            << pose_reliable.row("  corrected, reliable")
             << cuboid_reliable.row("  cuboid, reliable only");
+  std::printf(
+      "M-Calib corrected = the top face brought down by the pose from the height %s; M-Calib "
+      "uniform V_ul = the paper's uniform image shift (anchor %s)\n",
+      a.height == "edges" ? "fitted to E_u and E_l" : "read from V_ul", a.anchor.c_str());
   std::printf("paper (Table 3): traditional 12.54, regression 2.34, M-Calib 1.55 mm\n");
   if (size_err.n)
     std::printf("cuboid size: mean |dL| %.3f  |dW| %.3f  |dH| %.3f mm\n", size_err.dx / size_err.n,
@@ -241,9 +252,14 @@ RunFn setup_eval_locate(CLI::App& sub) {
   sub.add_flag("--no-intrinsics", args->no_intrinsics,
                "Do not give the true intrinsics: the pose is estimated from the board alone");
   sub.add_flag("--shadows", args->shadows, "Render cast shadows (harder; see docs/WORKPLANE.md)");
-  sub.add_option("--k", args->k, "Algorithm 2's candidate count (default 200)");
+  sub.add_option(
+      "--k", args->k,
+      "Algorithm 2's candidate count (default 0: all of E_l; the paper: a neighbourhood)");
   sub.add_option("--anchor", args->anchor,
                  "top (top face + V_ul, default) or half (silhouette + V_ul/2)");
+  sub.add_option("--height", args->height,
+                 "Height for the corrected centre: edges (fitted to E_u and E_l, default) or "
+                 "shift (read from V_ul)");
   sub.add_option("--finder", args->finder, "Board finder: sb (default), classic or hough");
   sub.add_flag("--quiet", args->quiet, "Only the summary table");
   sub.add_option("--dump", args->dump, "Write each scene and its annotation into this folder");

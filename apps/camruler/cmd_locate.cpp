@@ -34,7 +34,7 @@ struct LocateArgs {
   float conf = 0.25f;
   std::string json;
   std::string annotate;
-  int k = 200;
+  int k = 0;
   std::string anchor = "top";
   bool no_cuboid = false;
 };
@@ -54,8 +54,8 @@ int run_locate(const LocateArgs& a) {
                  "and --square MM to calibrate from this photo.\n";
     return kExitUsage;
   }
-  if (a.k < 1 || (a.anchor != "top" && a.anchor != "half")) {
-    std::cerr << me << "--k must be at least 1 and --anchor top or half.\n";
+  if (a.k < 0 || (a.anchor != "top" && a.anchor != "half")) {
+    std::cerr << me << "--k must be 0 (all) or more and --anchor top or half.\n";
     return kExitUsage;
   }
   plane::BoardSpec board;
@@ -152,7 +152,9 @@ int run_locate(const LocateArgs& a) {
               : report.pose_from_given_intrinsics ? "from given intrinsics"
                                                   : "estimated",
               report.timings.total_ms);
-  std::printf("%-3s %-19s %-19s %-19s %-19s %s\n", "id", "naive", "M-Calib", "M-Calib+pose",
+  // "corrected" is M-Calib's corrected centre (from the pose and the edges' height when the pose
+  // is known); "uniform V_ul" the paper's literal uniform image shift, beside it.
+  std::printf("%-3s %-19s %-19s %-19s %-19s %s\n", "id", "naive", "corrected", "uniform V_ul",
               "cuboid", "cuboid L x W x H mm");
   for (const plane::LocatedObject& o : report.objects) {
     char dims[64] = "-";
@@ -160,7 +162,7 @@ int run_locate(const LocateArgs& a) {
       std::snprintf(dims, sizeof dims, "%.1f x %.1f x %.1f", o.cuboid->length_mm,
                     o.cuboid->width_mm, o.cuboid->height_mm);
     std::printf("%-3d %s %s %s %s %s%s\n", o.id, opt(o.naive_center_mm).c_str(),
-                opt(o.corrected_center_mm).c_str(), opt(o.corrected_pose_center_mm).c_str(),
+                opt(o.corrected_center_mm).c_str(), opt(o.uniform_shift_center_mm).c_str(),
                 opt(o.cuboid ? std::optional<cv::Point2d>(o.cuboid->center_in_plane) : std::nullopt)
                     .c_str(),
                 dims, o.reliable ? "" : "  (unreliable)");
@@ -200,7 +202,9 @@ RunFn setup_locate(CLI::App& sub) {
   sub.add_option("--json", args->json, "Write the report as JSON (schema camruler.locate/1)");
   sub.add_option("--annotate", args->annotate,
                  "Write the photo with faces, E_u, E_l, V_ul and centres drawn");
-  sub.add_option("--k", args->k, "Algorithm 2's candidate count (default 200)");
+  sub.add_option(
+      "--k", args->k,
+      "Algorithm 2's candidate count (default 0: all of E_l; the paper: a neighbourhood)");
   sub.add_option("--anchor", args->anchor,
                  "top (top face + V_ul, default) or half (silhouette centre + V_ul/2)");
   sub.add_flag("--no-cuboid", args->no_cuboid, "Skip the cuboid fit");

@@ -59,7 +59,9 @@ TEST(Locate, GeneratedBoxesAreLocatedBetterThanTheNaiveCentre) {
           best = &o;
       ASSERT_TRUE(best->corrected_center_mm && best->corrected_pose_center_mm && best->cuboid);
       naive += cv::norm(best->naive_center_mm - want);
-      corrected += cv::norm(*best->corrected_center_mm - want);
+      EXPECT_EQ(best->corrected_method, "pose-height");
+      ASSERT_TRUE(best->uniform_shift_center_mm);
+      corrected += cv::norm(*best->uniform_shift_center_mm - want);
       pose += cv::norm(*best->corrected_pose_center_mm - want);
       cuboid += cv::norm(best->cuboid->center_in_plane - want);
       EXPECT_NEAR(best->cuboid->height_mm, truth.box.height_mm, 1.5);
@@ -69,7 +71,7 @@ TEST(Locate, GeneratedBoxesAreLocatedBetterThanTheNaiveCentre) {
   naive /= n, corrected /= n, pose /= n, cuboid /= n;
   EXPECT_GT(naive, 2.0);  // the boxes' sides do shift the silhouette
   EXPECT_LT(corrected, naive);
-  EXPECT_LT(pose, 1.0);
+  EXPECT_LT(pose, 0.5);
   EXPECT_LT(cuboid, 0.5);
 }
 
@@ -163,6 +165,83 @@ TEST(LocateJson, ReportHasSchemaAndCentres) {
   ASSERT_FALSE(report.objects.empty());
   EXPECT_TRUE(j["objects"][0]["cuboid"].is_object());
   EXPECT_EQ(j["objects"][0]["center_mm"].size(), 2u);
+  EXPECT_EQ(j["objects"][0]["corrected_method"], "pose-height");
+  EXPECT_EQ(j["objects"][0]["uniform_shift_center_mm"].size(), 2u);
+  EXPECT_TRUE(j["objects"][0]["height_from_edges_mm"].is_number());
+}
+
+// The failure that hysteresis fixes: a dark purple box whose shaded side stands over black
+// squares differs from them by less than the plain threshold, so without the weak pixels the
+// object fell apart in two pieces (one of them spurious, the cuboid off by 25 mm).
+Calibrated dark_side_over_dark_squares() {
+  synth::RandomWorkplaneOptions o;
+  Calibrated c;
+  c.spec = synth::random_workplane_scene(o, 11);
+  c.spec.boxes.resize(1);  // the purple box, 56 x 52 x 60 mm
+  c.empty = synth::render_workplane(c.spec, false);
+  c.scene = synth::render_workplane(c.spec, true);
+  BoardCalibrationOptions options;
+  options.intrinsics = CameraIntrinsics{c.empty.intrinsics, {}, c.empty.bgr.size()};
+  const BoardSpec board{c.spec.board_squares_x - 1, c.spec.board_squares_y - 1, c.spec.square_mm};
+  auto report = calibrate_board(c.empty.bgr, board, options);
+  EXPECT_TRUE(report.calibration) << report.reason;
+  if (report.calibration) c.cal = *report.calibration;
+  return c;
+}
+
+TEST(Locate, DarkSideOverDarkSquaresIsOneObject) {
+  const Calibrated c = dark_side_over_dark_squares();
+  ASSERT_EQ(c.scene.boxes.size(), 1u);
+  const cv::Point2d want = truth_in_plane(c, c.scene.boxes[0].box.center_in_board);
+  const LocateReport report = locate_objects(c.cal, c.scene.bgr, {});
+  ASSERT_TRUE(report.ok()) << report.reason;
+  ASSERT_EQ(report.objects.size(), 1u);
+  const LocatedObject& o = report.objects[0];
+  EXPECT_TRUE(o.reliable);
+  ASSERT_TRUE(o.cuboid && o.corrected_pose_center_mm);
+  EXPECT_LT(cv::norm(o.cuboid->center_in_plane - want), 0.5);
+  EXPECT_NEAR(o.cuboid->height_mm, c.scene.boxes[0].box.height_mm, 1.0);
+  EXPECT_LT(cv::norm(*o.corrected_pose_center_mm - want), 1.0);
+}
+
+// A wide side beside a narrow one (seed 10, the 49 mm box): Algorithm 1's start has the narrow
+// side's outer edge as its nearest E_l point, so the paper's neighbourhood of k = 200 ends never
+// reaches the point below it and the uniform shift is 24 mm off; all of E_l (k = 0, the
+// default) finds it. The pose-corrected centre does not depend on V_ul's end.
+TEST(Locate, AllLowerEdgeCandidatesFindTheShiftANeighbourhoodMisses) {
+  const Calibrated c = make(10, true);
+  ASSERT_EQ(c.scene.boxes.size(), 3u);
+  const cv::Point2d want = truth_in_plane(c, c.scene.boxes[2].box.center_in_board);
+  auto error_with_k = [&](int k, bool pose) {
+    LocateOptions options;
+    options.k = k;
+    options.fit_cuboid = false;
+    const LocateReport report = locate_objects(c.cal, c.scene.bgr, options);
+    double best = 1e9;
+    for (const LocatedObject& o : report.objects) {
+      const auto& got = pose ? o.corrected_pose_center_mm : o.uniform_shift_center_mm;
+      if (got && cv::norm(o.naive_center_mm - want) < 40)
+        best = std::min(best, cv::norm(*got - want));
+    }
+    return best;
+  };
+  EXPECT_GT(error_with_k(200, false), 10.0);
+  EXPECT_LT(error_with_k(0, false), 4.0);
+  EXPECT_LT(error_with_k(200, true), 1.0);
+}
+
+TEST(Locate, WithoutWeakPixelsTheDarkSideIsLost) {
+  // The same scene with hysteresis off: shows that the test above depends on it.
+  const Calibrated c = dark_side_over_dark_squares();
+  const cv::Point2d want = truth_in_plane(c, c.scene.boxes[0].box.center_in_board);
+  LocateOptions options;
+  options.finding.weak_threshold = options.finding.threshold;
+  const LocateReport report = locate_objects(c.cal, c.scene.bgr, options);
+  ASSERT_TRUE(report.ok()) << report.reason;
+  bool wrong = report.objects.size() != 1;
+  for (const LocatedObject& o : report.objects)
+    wrong = wrong || !o.cuboid || cv::norm(o.cuboid->center_in_plane - want) > 2.0;
+  EXPECT_TRUE(wrong);
 }
 
 }  // namespace

@@ -90,12 +90,20 @@ nlohmann::json locate_report_to_json(const plane::LocateReport& report,
     jo["naive_center_mm"] = point_mm(o.naive_center_mm);
     jo["naive_center_px"] = point_px(o.naive_center_in_image);
     jo["box_center_mm"] = point_mm(o.box_center_mm);
+    // M-Calib's corrected centre: with the pose, the top face brought down from the height
+    // fitted to the edges ("pose-height"); without it, the paper's uniform shift.
     jo["corrected_center_mm"] =
         o.corrected_center_mm ? point_mm(*o.corrected_center_mm) : nlohmann::json();
+    jo["corrected_method"] =
+        o.corrected_center_mm ? nlohmann::json(o.corrected_method) : nlohmann::json();
+    jo["uniform_shift_center_mm"] =
+        o.uniform_shift_center_mm ? point_mm(*o.uniform_shift_center_mm) : nlohmann::json();
     jo["corrected_pose_center_mm"] =
         o.corrected_pose_center_mm ? point_mm(*o.corrected_pose_center_mm) : nlohmann::json();
     jo["height_from_shift_mm"] =
         o.height_from_shift_mm ? nlohmann::json(*o.height_from_shift_mm) : nlohmann::json();
+    jo["height_from_edges_mm"] =
+        o.height_from_edges_mm ? nlohmann::json(*o.height_from_edges_mm) : nlohmann::json();
     if (o.shift_start_in_image && o.shift_end_in_image)
       jo["v_ul_px"] = {{"start", point_px(*o.shift_start_in_image)},
                        {"end", point_px(*o.shift_end_in_image)}};
@@ -111,11 +119,9 @@ nlohmann::json locate_report_to_json(const plane::LocateReport& report,
     } else {
       jo["cuboid"] = nullptr;
     }
-    // The best centre available: cuboid, then pose-corrected, then the paper's, then naive.
-    const cv::Point2d best = o.cuboid ? o.cuboid->center_in_plane
-                             : o.corrected_pose_center_mm
-                                 ? *o.corrected_pose_center_mm
-                                 : o.corrected_center_mm.value_or(o.naive_center_mm);
+    // The best centre available: cuboid, then corrected (pose-height, else uniform), then naive.
+    const cv::Point2d best =
+        o.cuboid ? o.cuboid->center_in_plane : o.corrected_center_mm.value_or(o.naive_center_mm);
     jo["center_mm"] = point_mm(best);
     jo["reliable"] = o.reliable;
     jo["warnings"] = o.warnings;

@@ -119,7 +119,7 @@ std::optional<EdgeShift> refine_shift(const std::vector<cv::Point2d>& upper,
   // points"; by distance rather than by position along E_l, so E_l need not be ordered).
   std::vector<size_t> candidates(lower.size());
   std::iota(candidates.begin(), candidates.end(), size_t(0));
-  const size_t count = std::min(lower.size(), size_t(std::max(1, k)));
+  const size_t count = k < 1 ? lower.size() : std::min(lower.size(), size_t(k));
   const cv::Point2d e0 = lower[initial.end_index];
   auto d2 = [&](size_t a) {
     const cv::Point2d d = lower[a] - e0;

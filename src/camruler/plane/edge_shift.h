@@ -33,7 +33,7 @@ std::optional<EdgeShift> largest_min_distance_shift(const std::vector<cv::Point2
 
 // Algorithm 2: keeps the start of `initial`, tries as ends the k points of E_l nearest to
 // initial's end (including it), shifts all of E_u by each candidate vector and keeps the one
-// whose shifted E_u has the smallest sum of distances to E_l. k < 1 counts as 1.
+// whose shifted E_u has the smallest sum of distances to E_l. k < 1: all points of E_l.
 std::optional<EdgeShift> refine_shift(const std::vector<cv::Point2d>& upper,
                                       const std::vector<cv::Point2d>& lower,
                                       const EdgeShift& initial, int k);

@@ -33,6 +33,36 @@ void split_edges(const cv::Mat& top, const cv::Mat& side, const cv::Point& offse
       if (!top_grown.at<uint8_t>(p)) lower.emplace_back(p + offset);
 }
 
+namespace {
+
+// Whether clusters a and b (labels in `label`, centres `distance` Lab units apart) are one face.
+// Compares the mean colours of the two bands 2-4 px on either side of their common boundary:
+// across an edge between two faces they differ by about the whole centre distance, across a
+// split of one shaded face by little (the shade changes slowly). Too short a boundary (noise
+// speckle, or the clusters do not touch) counts as one face only when they are interleaved.
+bool same_face(const cv::Mat& lab, const cv::Mat& label, int a, int b, double distance,
+               const FaceSegmentationOptions& options) {
+  const cv::Mat in_a = label == a, in_b = label == b;
+  cv::Mat to_a, to_b;
+  cv::distanceTransform(~in_a, to_a, cv::DIST_L2, 3);
+  cv::distanceTransform(~in_b, to_b, cv::DIST_L2, 3);
+  const cv::Mat band_a = in_a & (to_b >= 2) & (to_b <= 4);
+  const cv::Mat band_b = in_b & (to_a >= 2) & (to_a <= 4);
+  const int na = cv::countNonZero(band_a), nb = cv::countNonZero(band_b);
+  if (na < 20 || nb < 20) {
+    // No common edge of some length: interleaved speckle merges, separate regions do not.
+    const int touching = cv::countNonZero(in_a & (to_b <= 1.5));
+    return touching > 0.3 * std::min(cv::countNonZero(in_a), cv::countNonZero(in_b));
+  }
+  const cv::Scalar mean_a = cv::mean(lab, band_a), mean_b = cv::mean(lab, band_b);
+  const double step =
+      std::sqrt(std::pow(mean_a[0] - mean_b[0], 2) + std::pow(mean_a[1] - mean_b[1], 2) +
+                std::pow(mean_a[2] - mean_b[2], 2));
+  return step < options.min_step_fraction * distance;
+}
+
+}  // namespace
+
 FaceSegmentation segment_faces(const cv::Mat& bgr_roi, const cv::Mat& mask, const cv::Point& offset,
                                const cv::Point2d& up, const FaceSegmentationOptions& options) {
   FaceSegmentation out;
@@ -68,20 +98,8 @@ FaceSegmentation segment_faces(const cv::Mat& bgr_roi, const cv::Mat& mask, cons
              cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 0.1), 3,
              cv::KMEANS_PP_CENTERS, centers);
   rng.state = saved;
-  // Merge clusters closer than merge_distance (one face split by noise).
-  std::vector<int> group(static_cast<size_t>(k));
-  for (int a = 0; a < k; ++a) group[size_t(a)] = a;
-  for (int a = 0; a < k; ++a)
-    for (int b = a + 1; b < k; ++b)
-      if (cv::norm(centers.row(a), centers.row(b)) < options.merge_distance) {
-        const int from = group[size_t(b)], to = group[size_t(a)];
-        for (int& g : group)
-          if (g == from) g = to;
-      }
-  // Assign every mask pixel to its nearest centre, then to its group.
-  cv::Mat assigned(mask.size(), CV_8S, cv::Scalar(-1));
-  std::vector<double> up_sum(static_cast<size_t>(k), 0.0);
-  std::vector<int> count(static_cast<size_t>(k), 0);
+  // Assign every mask pixel to its nearest centre.
+  cv::Mat label(mask.size(), CV_8S, cv::Scalar(-1));
   for (int y = 0; y < mask.rows; ++y)
     for (int x = 0; x < mask.cols; ++x) {
       if (!mask.at<uint8_t>(y, x)) continue;
@@ -94,7 +112,30 @@ FaceSegmentation segment_faces(const cv::Mat& bgr_roi, const cv::Mat& mask, cons
                          std::pow(v[2] - centers.at<float>(c, 2), 2);
         if (d < best_d) best_d = d, best = c;
       }
-      const int g = group[size_t(best)];
+      label.at<int8_t>(y, x) = int8_t(best);
+    }
+  // Merge clusters that are one face: closer than merge_distance and without a sharp step
+  // between them. k-means also splits one face along its brightness gradient or by noise;
+  // two faces differ by a step at their common edge, a gradient does not (see same_face).
+  std::vector<int> group(static_cast<size_t>(k));
+  for (int a = 0; a < k; ++a) group[size_t(a)] = a;
+  for (int a = 0; a < k; ++a)
+    for (int b = a + 1; b < k; ++b) {
+      const double d = cv::norm(centers.row(a), centers.row(b));
+      if (d >= options.merge_distance) continue;
+      if (d >= options.step_min_distance && !same_face(lab, label, a, b, d, options)) continue;
+      const int from = group[size_t(b)], to = group[size_t(a)];
+      for (int& g : group)
+        if (g == from) g = to;
+    }
+  cv::Mat assigned(mask.size(), CV_8S, cv::Scalar(-1));
+  std::vector<double> up_sum(static_cast<size_t>(k), 0.0);
+  std::vector<int> count(static_cast<size_t>(k), 0);
+  for (int y = 0; y < mask.rows; ++y)
+    for (int x = 0; x < mask.cols; ++x) {
+      const int c = label.at<int8_t>(y, x);
+      if (c < 0) continue;
+      const int g = group[size_t(c)];
       assigned.at<int8_t>(y, x) = int8_t(g);
       if (interior.at<uint8_t>(y, x)) {
         up_sum[size_t(g)] += x * up.x + y * up.y;
@@ -142,6 +183,18 @@ FaceSegmentation segment_faces(const cv::Mat& bgr_roi, const cv::Mat& mask, cons
     return out;
   }
   split_edges(out.top_mask, out.side_mask, offset, out.upper_edge, out.lower_edge);
+  // A side is the top's edge extruded down along -up, so a true E_u point has side pixels just
+  // below it. Boundary slivers beside the top (mixed pixels where the top meets the board) give
+  // E_u points with nothing below, which Algorithm 1 would pick as the largest distance.
+  std::erase_if(out.upper_edge, [&](const cv::Point2d& p) {
+    for (double t : {2.0, 4.0, 6.0}) {
+      const cv::Point q(int(std::lround(p.x - offset.x - t * up.x)),
+                        int(std::lround(p.y - offset.y - t * up.y)));
+      if (q.inside(cv::Rect(0, 0, mask.cols, mask.rows)) && out.side_mask.at<uint8_t>(q))
+        return false;
+    }
+    return true;
+  });
   if (out.upper_edge.size() < 5 || out.lower_edge.size() < 5) {
     out.has_visible_side = false;
     out.note = "the edges between top, sides and plane are too short";

@@ -23,7 +23,13 @@ namespace camruler::plane {
 
 struct FaceSegmentationOptions {
   int clusters = 3;
-  double merge_distance = 7.0;      // Lab units: clusters closer than this are one face
+  // Lab units: clusters closer than merge_distance are one face unless a sharp step separates
+  // them (mean colours 2-4 px either side of their boundary differ by more than
+  // min_step_fraction of the centre distance: two faces meeting at an edge, not one face's
+  // shading); closer than step_min_distance they are always one face.
+  double merge_distance = 7.0;
+  double step_min_distance = 2.0;
+  double min_step_fraction = 0.5;
   double min_side_fraction = 0.03;  // smaller side areas count as "no visible side"
   int bilateral_diameter = 7;
 };

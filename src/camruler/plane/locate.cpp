@@ -214,24 +214,31 @@ LocateReport locate_objects(const PlaneCalibration& cal, const cv::Mat& bgr,
         std::vector<cv::Point2d> shifted;
         for (const cv::Point& p : o.top_face)
           shifted.push_back(plane_from_pixel(cal, cv::Point2d(p) + *v_ul));
-        o.corrected_center_mm = polygon_centroid(shifted);
+        o.uniform_shift_center_mm = polygon_centroid(shifted);
         o.corrected_center_in_image = centroid(faces.top_mask, f.box_in_image.tl()) + *v_ul;
       } else {
         o.corrected_center_in_image = o.naive_center_in_image + 0.5 * *v_ul;
-        o.corrected_center_mm = plane_from_pixel(cal, *o.corrected_center_in_image);
+        o.uniform_shift_center_mm = plane_from_pixel(cal, *o.corrected_center_in_image);
       }
       if (cal.pose) {
         o.height_from_shift_mm =
             height_from_vertical(cal, *o.shift_end_in_image, *o.shift_start_in_image);
-        if (o.height_from_shift_mm && *o.height_from_shift_mm > 0) {
+        if (auto e = height_from_edges(cal, o.upper_edge, o.lower_edge, options.height))
+          o.height_from_edges_mm = e->height_mm;
+        const std::optional<double> h = options.height_from_edges && o.height_from_edges_mm
+                                            ? o.height_from_edges_mm
+                                            : o.height_from_shift_mm;
+        if (h && *h > 0) {
           std::vector<cv::Point2d> footprint;
           for (const cv::Point& p : o.top_face)
-            if (auto q = plane_point_at_height(cal, cv::Point2d(p), *o.height_from_shift_mm))
-              footprint.push_back(*q);
+            if (auto q = plane_point_at_height(cal, cv::Point2d(p), *h)) footprint.push_back(*q);
           if (footprint.size() == o.top_face.size())
             o.corrected_pose_center_mm = polygon_centroid(footprint);
         }
       }
+      o.corrected_center_mm =
+          o.corrected_pose_center_mm ? o.corrected_pose_center_mm : o.uniform_shift_center_mm;
+      o.corrected_method = o.corrected_pose_center_mm ? "pose-height" : "uniform-shift";
     } else {
       o.warnings.push_back(faces.note.empty() ? "no shift between top face and sides" : faces.note);
     }

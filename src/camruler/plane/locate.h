@@ -14,6 +14,7 @@
 #include "camruler/plane/board_difference.h"
 #include "camruler/plane/cuboid_fit.h"
 #include "camruler/plane/face_segmentation.h"
+#include "camruler/plane/height_from_edges.h"
 
 #include <opencv2/core.hpp>
 
@@ -34,7 +35,13 @@ enum class CorrectionAnchor { kTopFace, kSilhouetteHalf };
 struct LocateOptions {
   BoardDifferenceOptions finding;
   FaceSegmentationOptions faces;
-  int k = 200;  // Algorithm 2's number of candidate ends
+  // Algorithm 2's number of candidate ends; 0: all of E_l. The paper's small neighbourhood
+  // (e.g. 200) fails when Algorithm 1's nearest E_l point lies on a side's outer edge rather
+  // than below the start (a narrow side beside a wide one): the true end is then out of reach.
+  int k = 0;
+  EdgeHeightOptions height;
+  // Height for the pose-corrected centre: from the edges (default) or from V_ul alone.
+  bool height_from_edges = true;
   CorrectionAnchor anchor = CorrectionAnchor::kTopFace;
   bool fit_cuboid = true;  // needs a camera pose (given intrinsics, or estimated from the board)
   CuboidFitOptions cuboid;
@@ -53,14 +60,21 @@ struct LocatedObject {
   cv::Point2d box_center_mm;    // detection box centre mapped to the plane
   cv::Point2d ratio_center_mm;  // the paper's P_r = (P - O_r) r of the silhouette centre
   std::optional<cv::Point2d> shift_start_in_image, shift_end_in_image;  // V_ul
-  std::optional<cv::Point2d> corrected_center_in_image;
-  std::optional<cv::Point2d> corrected_center_mm;  // the paper's uniform shift by V_ul
-  // With the camera pose: V_ul gives the height (its start lies on the top face, its end on the
-  // plane below it), and the top face's outline, brought down from that height by the pose,
-  // gives the footprint; exact under perspective, where a uniform shift is not (a vertical edge's
-  // image length changes across the image by tens of percent at 20-40 degrees of tilt).
+  std::optional<cv::Point2d> corrected_center_in_image;                 // of the uniform shift
+  // The paper's method literally: the top face shifted uniformly by V_ul (see CorrectionAnchor).
+  std::optional<cv::Point2d> uniform_shift_center_mm;
+  // With the camera pose: the height read from the edges (height_from_edges: E_u's feet brought
+  // onto E_l along each point's own vertical; V_ul's height when that fails), and the top face's
+  // outline, brought down from that height by the pose, gives the footprint; exact under
+  // perspective, where a uniform shift is not (a vertical edge's image length changes across the
+  // image by tens of percent at 20-40 degrees of tilt).
   std::optional<cv::Point2d> corrected_pose_center_mm;
-  std::optional<double> height_from_shift_mm;
+  // M-Calib's corrected centre: corrected_pose_center_mm when the pose is known, else the
+  // uniform shift; corrected_method says which ("pose-height" or "uniform-shift").
+  std::optional<cv::Point2d> corrected_center_mm;
+  std::string corrected_method;
+  std::optional<double> height_from_shift_mm;  // V_ul read as a vertical (its start on the top)
+  std::optional<double> height_from_edges_mm;  // height_from_edges
   std::optional<Cuboid> cuboid;
   double cuboid_rms_px = 0;
   bool reliable = true;
