@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 namespace camruler::stereo {
@@ -136,6 +137,60 @@ bool back_match_agrees(const cv::Mat& left, const cv::Mat& right, const cv::Rect
   return std::abs(x_lo + at.x - patch_in_left.x) <= tolerance_px;
 }
 
+// d = a u + c through the points with the most inliers (|d - fit| <= tolerance(fit)), then
+// refined by least squares on them; every pair is tried, so the result is reproducible.
+struct SlantedDisparity {
+  double a = 0, c = 0;
+  int inliers = 0;
+  std::vector<bool> inlier;
+};
+
+std::optional<SlantedDisparity> fit_slanted_disparity(const std::vector<cv::Point2d>& at,
+                                                      const std::vector<double>& d,
+                                                      double (*tolerance)(double)) {
+  const size_t n = d.size();
+  if (n < 6) return std::nullopt;
+  SlantedDisparity best;
+  auto count = [&](double a, double c, std::vector<bool>* flags) {
+    int k = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const double fit = a * at[i].x + c;
+      const bool in = std::abs(d[i] - fit) <= tolerance(fit);
+      k += in;
+      if (flags) (*flags)[i] = in;
+    }
+    return k;
+  };
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = i + 1; j < n; ++j) {
+      if (std::abs(at[i].x - at[j].x) < 1) continue;  // one column: no slope
+      const double a = (d[j] - d[i]) / (at[j].x - at[i].x), c = d[i] - a * at[i].x;
+      const int k = count(a, c, nullptr);
+      if (k > best.inliers) best = {a, c, k, {}};
+    }
+  if (best.inliers < 6) return std::nullopt;
+  for (int round = 0; round < 2; ++round) {
+    best.inlier.assign(n, false);
+    count(best.a, best.c, &best.inlier);
+    double su = 0, sd = 0, suu = 0, sud = 0, m = 0;
+    for (size_t i = 0; i < n; ++i)
+      if (best.inlier[i]) {
+        su += at[i].x, sd += d[i], suu += at[i].x * at[i].x, sud += at[i].x * d[i], ++m;
+      }
+    const double den = m * suu - su * su;
+    if (m < 2 || std::abs(den) < 1e-9) break;
+    best.a = (m * sud - su * sd) / den;
+    best.c = (sd - best.a * su) / m;
+  }
+  best.inlier.assign(n, false);
+  best.inliers = count(best.a, best.c, &best.inlier);
+  return best;
+}
+
+double cluster_tolerance(double d) {
+  return std::max(0.5, 0.04 * std::abs(d));
+}
+
 }  // namespace
 
 StereoMatch match_in_right(const cv::Mat& left_gray, const cv::Mat& right_gray,
@@ -230,7 +285,7 @@ StereoMatch match_in_right(const cv::Mat& left_gray, const cv::Mat& right_gray,
           const cv::Rect p = cv::Rect(x, y, pw, ph) & templ;
           if (p.width < 5 || p.height < 5) continue;
           const int seen = cv::countNonZero(visible_mask(p - templ.tl()));
-          if (seen < 0.9 * p.area()) continue;  // mostly a nearer object's pixels
+          if (seen < p.area()) continue;  // a nearer object shows in it
           patches.push_back(p);
         }
       // Without hidden parts the box's own grid stands: small patches on a small box match
@@ -252,6 +307,7 @@ StereoMatch match_in_right(const cv::Mat& left_gray, const cv::Mat& right_gray,
       }
     }
     std::vector<double> disparities, scores, rows;
+    std::vector<cv::Point2d> centres;
     for (const cv::Rect& p : patches) {
       if (stddev_of(left_gray(p)) < options.min_patch_stddev) continue;
       const double reach = std::min(patch_dmax, double(p.x));
@@ -264,6 +320,7 @@ StereoMatch match_in_right(const cv::Mat& left_gray, const cv::Mat& right_gray,
                              options.band_px, 1.0))
         continue;
       disparities.push_back(p.x - peak.x_sub);
+      centres.emplace_back(p.x + 0.5 * p.width, p.y + 0.5 * p.height);
       scores.push_back(peak.score);
       rows.push_back(peak.y_sub - p.y);
     }
@@ -275,7 +332,7 @@ StereoMatch match_in_right(const cv::Mat& left_gray, const cv::Mat& right_gray,
     size_t best = 0;
     int best_support = -1;
     for (size_t a = 0; a < disparities.size(); ++a) {
-      const double tol = std::max(0.5, 0.04 * std::abs(disparities[a]));
+      const double tol = cluster_tolerance(disparities[a]);
       int support = 0;
       for (double d : disparities) support += std::abs(d - disparities[a]) <= tol;
       if (support > best_support ||
@@ -284,7 +341,7 @@ StereoMatch match_in_right(const cv::Mat& left_gray, const cv::Mat& right_gray,
         best = a;
       }
     }
-    const double tol = std::max(0.5, 0.04 * std::abs(disparities[best]));
+    const double tol = cluster_tolerance(disparities[best]);
     std::vector<double> in_d, in_s, in_r;
     for (size_t a = 0; a < disparities.size(); ++a)
       if (std::abs(disparities[a] - disparities[best]) <= tol) {
@@ -298,12 +355,51 @@ StereoMatch match_in_right(const cv::Mat& left_gray, const cv::Mat& right_gray,
       return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
     };
     {
-      // A car's or person's nearest parts are its visible surface; the rest of the mode's
-      // cluster leans towards what shows behind it, hence an upper quantile, not the median.
+      // A car's or person's nearest parts are its visible surface (they touch the faces of its
+      // bounding 3D box); the rest of the mode's cluster leans towards what shows behind it and
+      // through its windows, hence an upper quantile, not the median.
       std::vector<double> v = in_d;
       std::sort(v.begin(), v.end());
       const double q = std::clamp(options.foreground_quantile, 0.0, 1.0);
       disparity = v[std::min(v.size() - 1, size_t(q * double(v.size() - 1) + 0.5))];
+    }
+    // A slanted surface (the side of a car beside the rig) spreads its disparity over more than
+    // one cluster's tolerance. A plane's disparity is affine in the image, and a vertical one's
+    // (the sides and backs of vehicles, seen by a rig with a level axis) depends on u alone:
+    // d = a u + c. The ground in front of the object (d growing with v) then does not fit it.
+    // When the line explains clearly more patches than the mode's cluster, the object's
+    // disparity is its median over the visible part of the box (the whole box's surface, also
+    // where it lies beyond the right image's edge).
+    if (options.slanted_surfaces) {
+      const auto plane = fit_slanted_disparity(centres, disparities, &cluster_tolerance);
+      const int cluster = int(in_d.size());
+      // Clearly slanted: the line explains clearly more patches than the cluster, and the
+      // disparity changes across the box by a good part of itself (the depth by more than about
+      // a third); mildly slanted objects keep the cluster's foreground quantile.
+      const double spread = plane ? std::abs(plane->a) * templ.width : 0;
+      if (plane && plane->inliers >= cluster + std::max(2, cluster / 4) &&
+          spread >= options.slant_min_spread * disparity) {
+        std::vector<double> fitted;
+        constexpr int kSamples = 16;
+        for (int j = 0; j < kSamples; ++j)
+          for (int i = 0; i < kSamples; ++i) {
+            const int x = int((i + 0.5) * templ.width / kSamples),
+                      y = int((j + 0.5) * templ.height / kSamples);
+            if (!visible_mask.at<uchar>(y, x)) continue;
+            fitted.push_back(plane->a * (templ.x + x) + plane->c);
+          }
+        if (!fitted.empty()) {
+          disparity = median(fitted);
+          in_s.clear();
+          in_r.clear();
+          for (size_t a = 0; a < disparities.size(); ++a)
+            if (plane->inlier[a]) {
+              in_s.push_back(scores[a]);
+              in_r.push_back(rows[a]);
+            }
+          in_d.assign(size_t(plane->inliers), 0.0);
+        }
+      }
     }
     row_offset = median(in_r);
     match.score = median(in_s);

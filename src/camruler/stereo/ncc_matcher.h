@@ -39,8 +39,12 @@ struct MatchOptions {
   // kPatches: a patch counts only when its match, searched back in the left image, returns to
   // it within 1 px (the left-right consistency check; rejects ambiguous small patches).
   bool left_right_check = true;
+  // kPatches: fit d = a u + c (a vertical plane's disparity) when the patches' disparities
+  // spread like a slanted surface's, and report its median over the box (see ncc_matcher.cpp).
+  bool slanted_surfaces = true;
+  double slant_min_spread = 0.6;  // |a| * box width over the cluster's disparity
   // kPatches: the disparity reported is this quantile of the patches in the mode's cluster.
-  double foreground_quantile = 0.75;
+  double foreground_quantile = 0.9;
   // kPatches: search the patches within [0.5 d - 4, 1.6 d + 8] px of the whole box's disparity d
   // (when the whole box matches with a score of at least 0.3), else along the whole range.
   // Faster, but wrong when the background dominates the box and pulls d far off.
