@@ -13,6 +13,7 @@
 #include "camruler/io/stereo_calibration_io.h"
 #include "camruler/io/stereo_model_io.h"
 #include "camruler/stereo/board_calibration.h"
+#include "camruler/stereo/box_occlusion.h"
 #include "camruler/stereo/distance_model.h"
 #include "camruler/stereo/ncc_matcher.h"
 #include "camruler/stereo/rectifier.h"
@@ -349,9 +350,11 @@ RunFn setup_stereo_run(CLI::App& sub) {
       cv::Mat lg, rg;
       cv::cvtColor(left, lg, cv::COLOR_BGR2GRAY);
       cv::cvtColor(right, rg, cv::COLOR_BGR2GRAY);
-      std::vector<stereo::StereoMatch> matches;
-      for (const Object& obj : objects)
-        matches.push_back(stereo::match_in_right(lg, rg, obj.detection.box_in_image, match));
+      // With --method patches the boxes of one frame occlude each other (box_occlusion.h).
+      std::vector<cv::Rect2d> boxes;
+      for (const Object& obj : objects) boxes.push_back(obj.detection.box_in_image);
+      const std::vector<stereo::StereoMatch> matches =
+          stereo::match_boxes_in_right(lg, rg, boxes, match);
       total_ms["match"] += ms_since(t);
       t = Clock::now();
       nlohmann::json line;

@@ -1,4 +1,5 @@
-// One stereo frame: every left-image object is matched in the right image (ncc_matcher.h) and its
+// One stereo frame: every left-image object is matched in the right image (ncc_matcher.h; with
+// kPatches the overlaps with nearer boxes left out, box_occlusion.h) and its
 // disparity turned into distance, width and height (distance_model.h). An object that is not
 // matched keeps its reason and gets no estimate, never a made-up distance.
 //
