@@ -6,6 +6,7 @@
 #include "exit_codes.h"
 
 #include "camruler/detect/yolo_detector.h"
+#include "camruler/detect/yolo_segmenter.h"
 #include "camruler/io/image_loader.h"
 #include "camruler/io/locate_annotation.h"
 #include "camruler/io/locate_json.h"
@@ -31,6 +32,7 @@ struct LocateArgs {
   double square_mm = 0;
   std::string calib;
   std::string model;
+  std::string seg_model;
   float conf = 0.25f;
   std::string json;
   std::string annotate;
@@ -79,6 +81,28 @@ int run_locate(const LocateArgs& a) {
       return kExitInput;
     }
     intrinsics = std::get<plane::CameraIntrinsics>(read);
+  }
+  if (!a.model.empty() && !a.seg_model.empty()) {
+    std::cerr << me << "give --model (boxes) or --seg-model (top faces and sides), not both.\n";
+    return kExitUsage;
+  }
+  std::unique_ptr<detect::YoloSegmenter> segmenter;
+  std::optional<plane::FaceClasses> face_classes;
+  if (!a.seg_model.empty()) {
+    detect::YoloOptions yolo;
+    yolo.model_path = a.seg_model;
+    yolo.conf_threshold = a.conf;
+    std::string error;
+    segmenter = detect::YoloSegmenter::create(yolo, &error);
+    if (segmenter) face_classes = plane::face_classes(segmenter->class_names(), {});
+    if (segmenter && !face_classes)
+      error = "'" + a.seg_model + "' is not a two-class top-face/sides model (its classes are " +
+              "not named top and side, and it has " +
+              std::to_string(segmenter->class_names().size()) + ")";
+    if (!segmenter || !face_classes) {
+      std::cerr << me << error << ".\n";
+      return kExitModel;
+    }
   }
   std::unique_ptr<detect::YoloDetector> detector;
   if (!a.model.empty()) {
@@ -140,8 +164,10 @@ int run_locate(const LocateArgs& a) {
   options.fit_cuboid = !a.no_cuboid;
   std::vector<detect::Detection> detections;
   if (detector) detections = detector->detect(bgr);
-  const plane::LocateReport report =
-      plane::locate_objects(cal, bgr, options, detector ? &detections : nullptr);
+  plane::ModelFacesReport faces;
+  if (segmenter) faces = plane::pair_faces(segmenter->segment(bgr), *face_classes, {});
+  const plane::LocateReport report = plane::locate_objects(
+      cal, bgr, options, detector ? &detections : nullptr, segmenter ? &faces.objects : nullptr);
   if (!report.ok()) {
     std::cerr << me << report.reason << ".\n";
     return kExitInput;
@@ -198,6 +224,9 @@ RunFn setup_locate(CLI::App& sub) {
                  "Camera intrinsics from `camruler calibrate` (with --board)");
   sub.add_option("--model", args->model,
                  "YOLO ONNX model: find objects with it instead of by board difference");
+  sub.add_option("--seg-model", args->seg_model,
+                 "YOLOv8-seg ONNX model with two classes (top face, sides): objects and faces "
+                 "from its masks");
   sub.add_option("--conf", args->conf, "Detector confidence threshold (default 0.25)");
   sub.add_option("--json", args->json, "Write the report as JSON (schema camruler.locate/1)");
   sub.add_option("--annotate", args->annotate,

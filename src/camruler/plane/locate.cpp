@@ -122,7 +122,8 @@ std::optional<double> height_from_vertical(const PlaneCalibration& cal,
 
 LocateReport locate_objects(const PlaneCalibration& cal, const cv::Mat& bgr,
                             const LocateOptions& options,
-                            const std::vector<detect::Detection>* detections) {
+                            const std::vector<detect::Detection>* detections,
+                            const std::vector<ModelFaces>* model_faces) {
   const auto t_start = Clock::now();
   LocateReport report;
   report.pose_known = cal.pose.has_value();
@@ -130,7 +131,15 @@ LocateReport locate_objects(const PlaneCalibration& cal, const cv::Mat& bgr,
   std::vector<FoundObject> found;
   std::vector<const detect::Detection*> found_from;
   auto t = Clock::now();
-  if (detections) {
+  if (model_faces) {
+    report.object_finder = "segmentation-model";
+    if (bgr.size() != cal.image_size) {
+      report.reason = "the plane calibration was made for another image size";
+      return report;
+    }
+    for (const ModelFaces& m : *model_faces) found.push_back(found_object_from_faces(m, cal));
+    found_from.assign(found.size(), nullptr);
+  } else if (detections) {
     report.object_finder = "detector";
     if (bgr.size() != cal.image_size) {
       report.reason = "the plane calibration was made for another image size";
@@ -187,7 +196,10 @@ LocateReport locate_objects(const PlaneCalibration& cal, const cv::Mat& bgr,
     }
     t = Clock::now();
     FaceSegmentation faces;
-    if (up) {
+    if (model_faces) {
+      faces = face_segmentation_from_model((*model_faces)[n], options.faces);
+      o.score = (*model_faces)[n].score;
+    } else if (up) {
       faces = segment_faces(bgr(f.box_in_image), f.mask, f.box_in_image.tl(), *up, options.faces);
     } else {
       faces.top_mask = f.mask.clone();

@@ -15,6 +15,7 @@
 #include "camruler/plane/cuboid_fit.h"
 #include "camruler/plane/face_segmentation.h"
 #include "camruler/plane/height_from_edges.h"
+#include "camruler/plane/model_faces.h"
 
 #include <opencv2/core.hpp>
 
@@ -96,9 +97,12 @@ struct LocateReport {
 };
 
 // `detections` (optional): boxes from a detector; each object's mask is then found inside its box.
+// `model_faces` (optional): each object's top face and sides from a two-class segmentation model
+// (model_faces.h); they replace the object finding and the model-free face split.
 LocateReport locate_objects(const PlaneCalibration& calibration, const cv::Mat& bgr,
                             const LocateOptions& options,
-                            const std::vector<detect::Detection>* detections = nullptr);
+                            const std::vector<detect::Detection>* detections = nullptr,
+                            const std::vector<ModelFaces>* model_faces = nullptr);
 
 // Height (mm) of the point seen at `top_px` standing vertically above the plane point seen at
 // `bottom_px` (least squares along the vertical's image line); needs the pose.
