@@ -1,9 +1,14 @@
 // Top faces and sides from a two-class segmentation model's instances (plane/model_faces.h), on
-// hand-made masks.
+// hand-made masks, and through locate_objects with masks from generated scenes' geometry.
+#include "camruler/plane/locate.h"
 #include "camruler/plane/model_faces.h"
+#include "camruler/synth/workplane_scene.h"
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <cstdio>
 
 namespace camruler::plane {
 namespace {
@@ -134,6 +139,103 @@ TEST(ModelFaces, FoundObjectIsTheSilhouetteWithItsFlags) {
   EXPECT_TRUE(found_object_from_faces(r.objects[1], cal).touches_board_edge);
   EXPECT_FALSE(found_object_from_faces(r.objects[1], cal).touches_image_border);
   EXPECT_TRUE(found_object_from_faces(r.objects[2], cal).touches_image_border);
+}
+
+// Generated boxes with their true top faces and sides as the instances of a perfect two-class
+// model (projected box corners: the top face is the image of the top rectangle, the sides the
+// rest of the hull), through locate_objects' model path.
+struct TruthScene {
+  synth::WorkplaneSceneSpec spec;
+  synth::WorkplaneScene scene;
+  PlaneCalibration cal;
+  std::array<cv::Point2d, 4> grid_corners;
+  std::vector<detect::SegmentedDetection> instances;
+};
+
+detect::SegmentedDetection polygon_instance(int class_id, const cv::Mat& mask) {
+  detect::SegmentedDetection s;
+  s.detection.class_id = class_id;
+  s.detection.score = 0.9f;
+  s.mask.roi_in_image = cv::boundingRect(mask);
+  s.mask.mask = mask(s.mask.roi_in_image).clone();
+  s.detection.box_in_image = cv::Rect2d(s.mask.roi_in_image);
+  return s;
+}
+
+TruthScene truth_scene(uint64_t seed) {
+  TruthScene t;
+  t.spec = synth::random_workplane_scene({}, seed);
+  const auto empty = synth::render_workplane(t.spec, false);
+  t.scene = synth::render_workplane(t.spec, true);
+  BoardCalibrationOptions options;
+  options.intrinsics = CameraIntrinsics{empty.intrinsics, {}, empty.bgr.size()};
+  const BoardSpec board{t.spec.board_squares_x - 1, t.spec.board_squares_y - 1, t.spec.square_mm};
+  auto report = calibrate_board(empty.bgr, board, options);
+  EXPECT_TRUE(report.calibration) << report.reason;
+  if (report.calibration) t.cal = *report.calibration;
+  t.grid_corners = empty.grid_corners_in_image;
+  const cv::Size size = t.scene.bgr.size();
+  for (const synth::WorkplaneBox& box : t.spec.boxes) {
+    std::vector<cv::Point> all, top;
+    const auto corners = synth::box_corners_in_board(box);
+    for (int k = 0; k < 8; ++k) {
+      const auto p = t.spec.camera.project(corners[std::size_t(k)]);
+      if (!p) continue;
+      const cv::Point q(int(std::lround(p->x * 256)), int(std::lround(p->y * 256)));
+      all.push_back(q);
+      if (k >= 4) top.push_back(q);
+    }
+    std::vector<cv::Point> hull;
+    cv::convexHull(all, hull);
+    cv::Mat top_mask = cv::Mat::zeros(size, CV_8U), silhouette = cv::Mat::zeros(size, CV_8U);
+    cv::fillConvexPoly(top_mask, top, 255, cv::LINE_8, 8);
+    cv::fillConvexPoly(silhouette, hull, 255, cv::LINE_8, 8);
+    t.instances.push_back(polygon_instance(0, top_mask));
+    t.instances.push_back(polygon_instance(1, silhouette & ~top_mask));
+  }
+  return t;
+}
+
+cv::Point2d truth_in_plane(const TruthScene& t, const cv::Point2d& world) {
+  const BoardSpec board{t.spec.board_squares_x - 1, t.spec.board_squares_y - 1, t.spec.square_mm};
+  const BoardFrame frame =
+      board_frame_from_grid(t.grid_corners, board, t.cal.origin, t.cal.x_clockwise);
+  const cv::Vec2d q = frame.plane_from_grid *
+                      cv::Vec3d(world.x / t.spec.square_mm - 1, world.y / t.spec.square_mm - 1, 1);
+  return {q[0], q[1]};
+}
+
+TEST(ModelFaces, PerfectMasksLocateGeneratedBoxes) {
+  double naive = 0, corrected = 0, cuboid = 0;
+  int n = 0;
+  for (uint64_t seed : {4u, 6u, 9u}) {
+    SCOPED_TRACE(seed);
+    const TruthScene t = truth_scene(seed);
+    const auto classes = face_classes({"top", "side"}, {});
+    const ModelFacesReport faces = pair_faces(t.instances, *classes, {});
+    ASSERT_EQ(faces.objects.size(), t.spec.boxes.size());
+    EXPECT_EQ(faces.unpaired_sides, 0);
+    const LocateReport report = locate_objects(t.cal, t.scene.bgr, {}, nullptr, &faces.objects);
+    ASSERT_TRUE(report.ok()) << report.reason;
+    EXPECT_EQ(report.object_finder, "segmentation-model");
+    ASSERT_EQ(report.objects.size(), t.spec.boxes.size());
+    for (std::size_t k = 0; k < t.spec.boxes.size(); ++k) {
+      const LocatedObject& o = report.objects[k];
+      const cv::Point2d want = truth_in_plane(t, t.spec.boxes[k].center_in_board);
+      ASSERT_TRUE(o.corrected_center_mm && o.cuboid) << k;
+      naive += cv::norm(o.naive_center_mm - want);
+      corrected += cv::norm(*o.corrected_center_mm - want);
+      cuboid += cv::norm(o.cuboid->center_in_plane - want);
+      ++n;
+      EXPECT_NEAR(o.cuboid->height_mm, t.spec.boxes[k].height_mm, 2.0) << k;
+    }
+  }
+  naive /= n, corrected /= n, cuboid /= n;
+  std::printf("perfect masks, %d boxes: mean error naive %.2f, corrected %.2f, cuboid %.2f mm\n", n,
+              naive, corrected, cuboid);
+  EXPECT_GT(naive, 2.0);  // the boxes' heights matter on these scenes
+  EXPECT_LT(corrected, 0.3);  // the targets are 1.0 and 0.5
+  EXPECT_LT(cuboid, 0.3);
 }
 
 }  // namespace
