@@ -80,7 +80,7 @@ void BM_CorrectionStep(benchmark::State& state) {
     for (const auto& o : f.report.objects) {
       if (o.upper_edge.empty()) continue;
       auto initial = plane::largest_min_distance_shift(o.upper_edge, o.lower_edge);
-      auto refined = plane::refine_shift(o.upper_edge, o.lower_edge, *initial, 200);
+      auto refined = plane::refine_shift(o.upper_edge, o.lower_edge, *initial, int(state.range(2)));
       benchmark::DoNotOptimize(refined);
     }
   }
@@ -91,7 +91,33 @@ void BM_CorrectionStep(benchmark::State& state) {
   state.counters["ms_per_object"] = benchmark::Counter(
       double(objects), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_CorrectionStep)->Args({1600, 1200})->Args({2592, 1944})->Unit(benchmark::kMillisecond);
+// Third argument: Algorithm 2's k (0: all of E_l, the default of locate; 200: the paper's
+// neighbourhood).
+BENCHMARK(BM_CorrectionStep)
+    ->Args({1600, 1200, 0})
+    ->Args({2592, 1944, 0})
+    ->Args({2592, 1944, 200})
+    ->Unit(benchmark::kMillisecond);
+
+// The pose-corrected centre's height search (height_from_edges) per object.
+void BM_HeightFromEdges(benchmark::State& state) {
+  const Fixture& f = fixture(int(state.range(0)), int(state.range(1)));
+  size_t objects = 0;
+  for (const auto& o : f.report.objects) objects += !o.upper_edge.empty();
+  if (objects == 0) {
+    state.SkipWithError("no object with a visible side");
+    return;
+  }
+  for (auto _ : state)
+    for (const auto& o : f.report.objects) {
+      if (o.upper_edge.empty()) continue;
+      auto h = plane::height_from_edges(f.cal, o.upper_edge, o.lower_edge, {});
+      benchmark::DoNotOptimize(h);
+    }
+  state.counters["ms_per_object"] = benchmark::Counter(
+      double(objects), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_HeightFromEdges)->Args({2592, 1944})->Unit(benchmark::kMillisecond);
 
 void BM_Locate(benchmark::State& state) {
   const Fixture& f = fixture(int(state.range(0)), int(state.range(1)));

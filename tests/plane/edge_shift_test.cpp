@@ -120,5 +120,29 @@ TEST(SummedNearestDistance, FarQueriesFindTheirNearestPoint) {
   EXPECT_DOUBLE_EQ(d, 100);
 }
 
+// Whole-pixel edges (as masks give them) are scored from a distance map; the same edges moved by
+// half a pixel take the exact index. Both must pick the same end at the same cost.
+TEST(RefineShift, WholePixelEdgesAgreeWithTheExactIndex) {
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> jitter(-1, 1);
+  std::vector<cv::Point2d> upper, lower;
+  for (int x = 0; x <= 120; ++x) upper.emplace_back(x, std::round(0.3 * x) + jitter(rng));
+  for (int x = -8; x <= 112; ++x) lower.emplace_back(x, std::round(0.35 * x) + 70 + jitter(rng));
+  for (int y = 0; y <= 70; ++y) lower.emplace_back(std::round(128 + 0.1 * y), 36 + y);
+  std::vector<cv::Point2d> upper_half = upper, lower_half = lower;
+  for (auto& p : upper_half) p += cv::Point2d(0.5, 0.5);
+  for (auto& p : lower_half) p += cv::Point2d(0.5, 0.5);
+  const auto initial = largest_min_distance_shift(upper, lower);
+  const auto initial_half = largest_min_distance_shift(upper_half, lower_half);
+  ASSERT_TRUE(initial && initial_half);
+  ASSERT_EQ(initial->end_index, initial_half->end_index);
+  const auto fast = refine_shift(upper, lower, *initial, 0);
+  const auto exact = refine_shift(upper_half, lower_half, *initial_half, 0);
+  ASSERT_TRUE(fast && exact);
+  EXPECT_EQ(fast->end_index, exact->end_index);
+  EXPECT_NEAR(fast->cost, exact->cost, 1e-3 * exact->cost);
+  EXPECT_NEAR(fast->cost, summed_nearest_distance(upper, fast->vector(), lower), 1e-3 * fast->cost);
+}
+
 }  // namespace
 }  // namespace camruler::plane

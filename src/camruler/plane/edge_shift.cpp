@@ -1,6 +1,9 @@
 #include "camruler/plane/edge_shift.h"
 
+#include <opencv2/imgproc.hpp>
+
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -84,6 +87,43 @@ class NearestIndex {
   std::vector<int> start_, order_;
 };
 
+// Distances to a set of whole-pixel points, read from an exact Euclidean distance map over
+// the points' box plus a margin (OpenCV's DIST_MASK_PRECISE is Felzenszwalb's exact transform);
+// queries at whole pixels inside the map are look-ups, all others go to the exact index. Edges
+// from masks are whole pixels, and so is every Algorithm 2 shift between them.
+class DistanceMap {
+ public:
+  DistanceMap(const std::vector<cv::Point2d>& points, const NearestIndex& index) : index_(index) {
+    for (const cv::Point2d& p : points)
+      if (p.x != std::floor(p.x) || p.y != std::floor(p.y)) return;  // not whole pixels
+    int x0 = INT_MAX, y0 = INT_MAX, x1 = INT_MIN, y1 = INT_MIN;
+    for (const cv::Point2d& p : points) {
+      x0 = std::min(x0, int(p.x)), y0 = std::min(y0, int(p.y));
+      x1 = std::max(x1, int(p.x)), y1 = std::max(y1, int(p.y));
+    }
+    const int margin = 48;
+    origin_ = {x0 - margin, y0 - margin};
+    const cv::Size size(x1 - x0 + 1 + 2 * margin, y1 - y0 + 1 + 2 * margin);
+    if (double(size.area()) > 16e6) return;  // far-apart points: the index alone
+    cv::Mat raster(size, CV_8U, cv::Scalar(255));
+    for (const cv::Point2d& p : points)
+      raster.at<uint8_t>(int(p.y) - origin_.y, int(p.x) - origin_.x) = 0;
+    cv::distanceTransform(raster, map_, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  }
+  double distance(const cv::Point2d& q) const {
+    if (!map_.empty() && q.x == std::floor(q.x) && q.y == std::floor(q.y)) {
+      const int x = int(q.x) - origin_.x, y = int(q.y) - origin_.y;
+      if (x >= 0 && y >= 0 && x < map_.cols && y < map_.rows) return map_.at<float>(y, x);
+    }
+    return index_.nearest(q).second;
+  }
+
+ private:
+  const NearestIndex& index_;
+  cv::Point origin_;
+  cv::Mat map_;
+};
+
 }  // namespace
 
 std::optional<EdgeShift> largest_min_distance_shift(const std::vector<cv::Point2d>& upper,
@@ -130,6 +170,7 @@ std::optional<EdgeShift> refine_shift(const std::vector<cv::Point2d>& upper,
   candidates.resize(count);
   std::sort(candidates.begin(), candidates.end());
   const NearestIndex index(lower);
+  const DistanceMap distance(lower, index);
   EdgeShift best = initial;
   best.cost = std::numeric_limits<double>::infinity();
   // Every candidate is scored (the result is the exact minimum; ties go to the lower E_l index),
@@ -138,7 +179,7 @@ std::optional<EdgeShift> refine_shift(const std::vector<cv::Point2d>& upper,
     const cv::Point2d shift = lower[c] - initial.start;
     double sum = 0;
     for (const cv::Point2d& p : upper) {
-      sum += index.nearest(p + shift).second;
+      sum += distance.distance(p + shift);
       if (sum > best.cost) return;  // cannot win any more
     }
     if (sum < best.cost || (sum == best.cost && c < best.end_index)) {
