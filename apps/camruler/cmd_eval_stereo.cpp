@@ -41,6 +41,7 @@ struct Options {
   std::string method = "patches";
   bool per_object = false;
   bool no_occlusion = false;
+  double foreground_quantile = stereo::MatchOptions{}.foreground_quantile;
   bool synthetic = false;
   uint64_t seed = 1;
 };
@@ -423,6 +424,10 @@ RunFn setup_eval_stereo(CLI::App& sub) {
   sub.add_option("--method", o->method, "NCC matching on KITTI: patches or box (the paper's)")
       ->capture_default_str();
   sub.add_flag("--per-object", o->per_object, "print every KITTI object");
+  sub.add_option("--foreground-quantile", o->foreground_quantile,
+                 "KITTI, patches: the quantile of the mode's cluster reported (0.5 median, 1 max)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
   sub.add_flag("--no-occlusion", o->no_occlusion,
                "KITTI: match each box on its own, without leaving out the overlap with boxes in "
                "front of it");
@@ -449,6 +454,7 @@ RunFn setup_eval_stereo(CLI::App& sub) {
       return int(kExitUsage);
     }
     match.band_px = 2;
+    match.foreground_quantile = o->foreground_quantile;
     int rc = kExitOk;
     if (o->synthetic) {
       rc = std::max(rc, eval_synthetic(o->seed));
