@@ -273,8 +273,18 @@ LocateReport locate_objects(const PlaneCalibration& cal, const cv::Mat& bgr,
       for (double h : {15.0, 40.0})
         if (auto s = footprint_start(cal, o.top_face.empty() ? o.silhouette : o.top_face, h))
           starts.push_back(*s);
-      const CuboidFitReport fit =
-          fit_cuboid(cal, o.silhouette, o.upper_edge, starts, options.cuboid);
+      // The edges' height is usually within a millimetre: one start from it is enough, and the
+      // others (which cost a Levenberg-Marquardt run each) are tried only when it fits badly.
+      CuboidFitReport fit;
+      if (o.height_from_edges_mm && !o.top_face.empty())
+        if (auto s = footprint_start(cal, o.top_face, *o.height_from_edges_mm)) {
+          fit = fit_cuboid(cal, o.silhouette, o.upper_edge, {*s}, options.cuboid);
+          starts.insert(starts.begin(), *s);
+        }
+      if (!fit.cuboid || !fit.reliable) {
+        CuboidFitReport all = fit_cuboid(cal, o.silhouette, o.upper_edge, starts, options.cuboid);
+        if (all.cuboid && (!fit.cuboid || all.rms_px < fit.rms_px)) fit = std::move(all);
+      }
       if (fit.cuboid) {
         o.cuboid = fit.cuboid;
         o.cuboid_rms_px = fit.rms_px;
