@@ -1,15 +1,22 @@
 // YoloSegmenter on a small graph shaped like an Ultralytics YOLOv8-seg export (onnx_builder.h):
-// loading, refusals, and masks exactly where the graph puts them.
+// loading, refusals, masks exactly where the graph puts them, and `camruler locate --seg-model`.
 #include "camruler/detect/yolo_detector.h"
 #include "camruler/detect/yolo_graph.h"
 #include "camruler/detect/yolo_segmenter.h"
+#include "camruler/synth/workplane_scene.h"
 #include "onnx_builder.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <opencv2/core/version.hpp>
 #include <opencv2/dnn.hpp>
+#include <opencv2/imgcodecs.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 
 namespace camruler::detect {
 namespace {
@@ -225,6 +232,57 @@ TEST(YoloSegmenter, RefusesBadFilesAndOptions) {
   o.iou_threshold = -1;
   EXPECT_FALSE(YoloSegmenter::create(o, &error));
   EXPECT_NE(error.find("between 0 and 1"), std::string::npos) << error;
+}
+
+struct CliRun {
+  int code = -1;
+  std::string output;  // stdout and stderr
+};
+
+CliRun run_camruler(const std::string& args) {
+  CliRun r;
+  FILE* pipe = popen((std::string(CAMRULER_BINARY) + " " + args + " 2>&1").c_str(), "r");
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe)) r.output += buffer;
+  const int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+void write_bytes(const std::filesystem::path& path, const std::vector<uint8_t>& bytes) {
+  std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+}
+
+// `camruler locate --seg-model` end to end with the seg-shaped test graph (its masks are not faces,
+// so only the plumbing and the exit codes are checked), and the user mistakes.
+TEST(LocateCli, SegModelRunsEndToEndAndMistakesGetACode) {
+  namespace fs = std::filesystem;
+  if (!fs::exists(CAMRULER_BINARY)) GTEST_SKIP() << "the camruler program is not built";
+  const fs::path dir = fs::path(::testing::TempDir()) / "camruler_seg_model_cli";
+  fs::create_directories(dir);
+  const auto spec = synth::random_workplane_scene({}, 4);
+  ASSERT_TRUE(cv::imwrite((dir / "empty.png").string(), synth::render_workplane(spec, false).bgr));
+  ASSERT_TRUE(cv::imwrite((dir / "scene.png").string(), synth::render_workplane(spec, true).bgr));
+  write_bytes(dir / "seg.onnx", fake_yolo_segment({}));
+  write_bytes(dir / "det.onnx", fake_yolo_detect({}));
+  const std::string d = dir.string() + "/";
+  CliRun r = run_camruler("plane calibrate " + d + "empty.png --board 11x8 --square 25 -o " + d +
+                          "plane.yaml");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string locate = "locate " + d + "scene.png --plane " + d + "plane.yaml ";
+  r = run_camruler(locate + "--seg-model " + d + "seg.onnx --json " + d + "out.json");
+  EXPECT_TRUE(r.code == 0 || r.code == 1) << r.output;
+  std::ifstream json_file(d + "out.json");
+  ASSERT_TRUE(json_file) << r.output;
+  EXPECT_EQ(nlohmann::json::parse(json_file)["object_finder"], "segmentation-model");
+  r = run_camruler(locate + "--seg-model " + d + "det.onnx");
+  EXPECT_EQ(r.code, 6) << r.output;
+  EXPECT_NE(r.output.find("segment models only"), std::string::npos) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  r = run_camruler(locate + "--model " + d + "det.onnx --seg-model " + d + "seg.onnx");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("not both"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -233,7 +233,7 @@ TEST(ModelFaces, PerfectMasksLocateGeneratedBoxes) {
   naive /= n, corrected /= n, cuboid /= n;
   std::printf("perfect masks, %d boxes: mean error naive %.2f, corrected %.2f, cuboid %.2f mm\n", n,
               naive, corrected, cuboid);
-  EXPECT_GT(naive, 2.0);  // the boxes' heights matter on these scenes
+  EXPECT_GT(naive, 2.0);      // the boxes' heights matter on these scenes
   EXPECT_LT(corrected, 0.3);  // the targets are 1.0 and 0.5
   EXPECT_LT(cuboid, 0.3);
 }
