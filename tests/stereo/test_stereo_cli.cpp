@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 namespace {
 
@@ -134,6 +135,54 @@ TEST_F(StereoCli, ANeverFoundChessboardAndBadOptionsGetTheirCodes) {
   EXPECT_EQ(r.code, 3) << r.out;
   r = run("stereo fit /nonexistent.csv -o " + path("m.yml"));
   EXPECT_EQ(r.code, 3) << r.out;
+}
+
+TEST_F(StereoCli, PatchesMeasureAnOccludedBoxAtItsOwnDepth) {
+  // A far object (disparity 8) whose lower right, 61% of its box, is hidden by a nearer one
+  // (disparity 20), on a background at disparity 3. Matched on its own, the far box measures the
+  // near object (about 20 px); with the overlap given to the nearer box, its own 8 px (within a
+  // pixel: beside the near object part of it is hidden in the right image only).
+  auto texture = [](uint64_t seed) {
+    cv::Mat img(240, 320, CV_8U);
+    cv::RNG rng(seed);
+    rng.fill(img, cv::RNG::UNIFORM, 0, 255);
+    cv::GaussianBlur(img, img, cv::Size(0, 0), 1.5);
+    cv::normalize(img, img, 20, 235, cv::NORM_MINMAX);
+    return img;
+  };
+  auto moved = [](const cv::Mat& img, double d) {
+    cv::Mat out;
+    cv::warpAffine(img, out, cv::Matx23d(1, 0, -d, 0, 1, 0), img.size(), cv::INTER_CUBIC,
+                   cv::BORDER_REFLECT);
+    return out;
+  };
+  const cv::Mat background = texture(41);
+  cv::Mat left = background.clone(), right = moved(background, 3);
+  const cv::Rect far_rect(100, 50, 110, 90), near_rect(130, 65, 130, 125);
+  for (const auto& [rect, d, seed] : {std::tuple{far_rect, 8.0, 42}, {near_rect, 20.0, 43}}) {
+    const cv::Mat object = texture(uint64_t(seed));
+    object(rect).copyTo(left(rect));
+    moved(object, d)(rect - cv::Point(int(d), 0)).copyTo(right(rect - cv::Point(int(d), 0)));
+  }
+  fs::create_directories(dir_ / "ol");
+  fs::create_directories(dir_ / "or");
+  cv::imwrite((dir_ / "ol" / "f1.png").string(), left);
+  cv::imwrite((dir_ / "or" / "f1.png").string(), right);
+  std::ofstream(dir_ / "two.txt") << "1,1,100,50,110,90,0.9,-1,-1,-1\n"
+                                  << "1,2,130,65,130,125,0.9,-1,-1,-1\n";
+  const Result r = run("stereo run --left " + path("ol") + " --right " + path("or") + " --boxes " +
+                       path("two.txt") + " --focal 500 --baseline 60" + " --method patches");
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::istringstream lines(r.out);
+  std::string line;
+  std::getline(lines, line);
+  const nlohmann::json frame = nlohmann::json::parse(line);
+  ASSERT_EQ(frame["objects"].size(), 2u) << line;
+  for (const auto& object : frame["objects"]) {
+    ASSERT_TRUE(object["matched"]) << line;
+    const double expected = object["id"] == 1 ? 8.0 : 20.0;
+    EXPECT_NEAR(object["disparity_px"].get<double>(), expected, 1.0) << line;
+  }
 }
 
 }  // namespace
