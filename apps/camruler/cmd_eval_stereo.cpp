@@ -3,7 +3,10 @@
 //   --kitti DIR       KITTI object frames (image_2, image_3, calib, label_2): the labels' left 2D
 //                     boxes are the detections; each object's true distance is the median depth
 //                     of the labelled 3D box's visible surface (rays through the 2D box cast
-//                     onto the 3D box), not its centre, which lies up to half a car behind.
+//                     onto the 3D box, less those that hit another labelled box first;
+//                     stereo/visible_surface.h), not its centre, up to half a car behind. The
+//                     boxes of a frame are matched together, with occlusion between them
+//                     (stereo/box_occlusion.h; --no-occlusion matches each on its own).
 //   --middlebury DIR  Middlebury 2014 scenes (im0, im1, disp0GT.pfm, mask0nocc.png): disparity
 //                     accuracy of the NCC matcher at a grid of sample points.
 //   --shared DIR      both, from DIR/data/kitti_dev and DIR/data/middlebury_dev.
