@@ -367,8 +367,9 @@ int eval_synthetic(uint64_t seed) {
       rc = kExitPartial;
       continue;
     }
-    std::cout << "mlp training loss (standardised MSE) " << fixed(r.mlp.final_loss, 5) << " after "
-              << r.mlp.loss_per_epoch.size() << " epochs\n";
+    std::cout << "mlp training loss (MSE on standardised log outputs) "
+              << fixed(r.mlp.final_loss, 5) << " after " << r.mlp.loss_per_epoch.size()
+              << " epochs\n";
     std::cout << "distance_cm  objects  distance error % (pinhole  linear  mlp)\n";
     std::map<int, std::vector<const stereo::SyntheticObjectResult*>> by_distance;
     for (const auto& obj : r.objects)

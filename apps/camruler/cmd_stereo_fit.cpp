@@ -130,8 +130,8 @@ RunFn setup_stereo_fit(CLI::App& sub) {
     std::cout << stereo::model_kind_name(*kind) << " fitted on " << samples.size()
               << " reference samples\n";
     if (*kind == stereo::ModelKind::kMlp) {
-      std::cout << "training loss (MSE on standardised outputs): first epoch "
-                << fixed(report.loss_per_epoch.front(), 5) << ", last "
+      std::cout << "training loss (MSE on standardised " << (report.model.log_space ? "log " : "")
+                << "outputs): first epoch " << fixed(report.loss_per_epoch.front(), 5) << ", last "
                 << fixed(report.final_loss, 6) << "\n";
     }
     std::cout << "distance_mm  distance_err_mm  width_err_mm  height_err_mm\n";
