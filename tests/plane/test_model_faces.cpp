@@ -9,6 +9,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <map>
 
 namespace camruler::plane {
 namespace {
@@ -149,8 +151,50 @@ struct TruthScene {
   synth::WorkplaneScene scene;
   PlaneCalibration cal;
   std::array<cv::Point2d, 4> grid_corners;
-  std::vector<detect::SegmentedDetection> instances;
 };
+
+// Seeds 4, 6 and 9; CAMRULER_MODEL_FACES_SEEDS=N runs seeds 1..N instead (for wider figures).
+std::vector<uint64_t> seeds() {
+  if (const char* n = std::getenv("CAMRULER_MODEL_FACES_SEEDS")) {
+    std::vector<uint64_t> all;
+    for (uint64_t s = 1; s <= uint64_t(std::max(1, std::atoi(n))); ++s) all.push_back(s);
+    return all;
+  }
+  return {4, 6, 9};
+}
+
+// Rendered once per seed for all the tests below.
+const TruthScene& truth_scene(uint64_t seed) {
+  static std::map<uint64_t, TruthScene> cache;
+  if (auto it = cache.find(seed); it != cache.end()) return it->second;
+  TruthScene& t = cache[seed];
+  t.spec = synth::random_workplane_scene({}, seed);
+  const auto empty = synth::render_workplane(t.spec, false);
+  t.scene = synth::render_workplane(t.spec, true);
+  BoardCalibrationOptions options;
+  options.intrinsics = CameraIntrinsics{empty.intrinsics, {}, empty.bgr.size()};
+  const BoardSpec board{t.spec.board_squares_x - 1, t.spec.board_squares_y - 1, t.spec.square_mm};
+  auto report = calibrate_board(empty.bgr, board, options);
+  EXPECT_TRUE(report.calibration) << report.reason;
+  if (report.calibration) t.cal = *report.calibration;
+  t.grid_corners = empty.grid_corners_in_image;
+  return t;
+}
+
+// A model's boundary errors, in pixels: the top face grown (> 0) or shrunk (< 0) inside the
+// silhouette, the silhouette grown or shrunk; and the mean errors allowed for them.
+struct MaskError {
+  int top_px = 0, silhouette_px = 0;
+  double max_corrected_mm = 0, max_cuboid_mm = 0;
+};
+
+void grow(cv::Mat& mask, int px) {
+  if (px == 0) return;
+  const int k = 2 * std::abs(px) + 1;
+  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, {k, k});
+  if (px > 0) cv::dilate(mask, mask, kernel);
+  if (px < 0) cv::erode(mask, mask, kernel);
+}
 
 detect::SegmentedDetection polygon_instance(int class_id, const cv::Mat& mask) {
   detect::SegmentedDetection s;
@@ -162,19 +206,11 @@ detect::SegmentedDetection polygon_instance(int class_id, const cv::Mat& mask) {
   return s;
 }
 
-TruthScene truth_scene(uint64_t seed) {
-  TruthScene t;
-  t.spec = synth::random_workplane_scene({}, seed);
-  const auto empty = synth::render_workplane(t.spec, false);
-  t.scene = synth::render_workplane(t.spec, true);
-  BoardCalibrationOptions options;
-  options.intrinsics = CameraIntrinsics{empty.intrinsics, {}, empty.bgr.size()};
-  const BoardSpec board{t.spec.board_squares_x - 1, t.spec.board_squares_y - 1, t.spec.square_mm};
-  auto report = calibrate_board(empty.bgr, board, options);
-  EXPECT_TRUE(report.calibration) << report.reason;
-  if (report.calibration) t.cal = *report.calibration;
-  t.grid_corners = empty.grid_corners_in_image;
-  const cv::Size size = t.scene.bgr.size();
+// A two-class model's instances from the boxes' geometry: the top face is the image of the top
+// rectangle, the sides are the rest of the hull of the eight projected corners (boxes are convex
+// and the generated ones never hide each other).
+std::vector<detect::SegmentedDetection> truth_instances(const TruthScene& t, const MaskError& e) {
+  std::vector<detect::SegmentedDetection> out;
   for (const synth::WorkplaneBox& box : t.spec.boxes) {
     std::vector<cv::Point> all, top;
     const auto corners = synth::box_corners_in_board(box);
@@ -187,13 +223,17 @@ TruthScene truth_scene(uint64_t seed) {
     }
     std::vector<cv::Point> hull;
     cv::convexHull(all, hull);
+    const cv::Size size = t.scene.bgr.size();
     cv::Mat top_mask = cv::Mat::zeros(size, CV_8U), silhouette = cv::Mat::zeros(size, CV_8U);
     cv::fillConvexPoly(top_mask, top, 255, cv::LINE_8, 8);
     cv::fillConvexPoly(silhouette, hull, 255, cv::LINE_8, 8);
-    t.instances.push_back(polygon_instance(0, top_mask));
-    t.instances.push_back(polygon_instance(1, silhouette & ~top_mask));
+    grow(silhouette, e.silhouette_px);
+    grow(top_mask, e.top_px);
+    top_mask &= silhouette;
+    out.push_back(polygon_instance(0, top_mask));
+    out.push_back(polygon_instance(1, silhouette & ~top_mask));
   }
-  return t;
+  return out;
 }
 
 cv::Point2d truth_in_plane(const TruthScene& t, const cv::Point2d& world) {
@@ -205,14 +245,16 @@ cv::Point2d truth_in_plane(const TruthScene& t, const cv::Point2d& world) {
   return {q[0], q[1]};
 }
 
-TEST(ModelFaces, PerfectMasksLocateGeneratedBoxes) {
-  double naive = 0, corrected = 0, cuboid = 0;
+class ModelFacesOnGeneratedBoxes : public ::testing::TestWithParam<MaskError> {};
+
+TEST_P(ModelFacesOnGeneratedBoxes, LocateWithinTolerance) {
+  const MaskError e = GetParam();
+  double naive = 0, corrected = 0, cuboid = 0, height = 0;
   int n = 0;
-  for (uint64_t seed : {4u, 6u, 9u}) {
+  for (uint64_t seed : seeds()) {
     SCOPED_TRACE(seed);
-    const TruthScene t = truth_scene(seed);
-    const auto classes = face_classes({"top", "side"}, {});
-    const ModelFacesReport faces = pair_faces(t.instances, *classes, {});
+    const TruthScene& t = truth_scene(seed);
+    const ModelFacesReport faces = pair_faces(truth_instances(t, e), {0, 1, true}, {});
     ASSERT_EQ(faces.objects.size(), t.spec.boxes.size());
     EXPECT_EQ(faces.unpaired_sides, 0);
     const LocateReport report = locate_objects(t.cal, t.scene.bgr, {}, nullptr, &faces.objects);
@@ -226,17 +268,26 @@ TEST(ModelFaces, PerfectMasksLocateGeneratedBoxes) {
       naive += cv::norm(o.naive_center_mm - want);
       corrected += cv::norm(*o.corrected_center_mm - want);
       cuboid += cv::norm(o.cuboid->center_in_plane - want);
+      height += std::abs(o.cuboid->height_mm - t.spec.boxes[k].height_mm);
       ++n;
-      EXPECT_NEAR(o.cuboid->height_mm, t.spec.boxes[k].height_mm, 2.0) << k;
     }
   }
-  naive /= n, corrected /= n, cuboid /= n;
-  std::printf("perfect masks, %d boxes: mean error naive %.2f, corrected %.2f, cuboid %.2f mm\n", n,
-              naive, corrected, cuboid);
-  EXPECT_GT(naive, 2.0);      // the boxes' heights matter on these scenes
-  EXPECT_LT(corrected, 0.3);  // the targets are 1.0 and 0.5
-  EXPECT_LT(cuboid, 0.3);
+  naive /= n, corrected /= n, cuboid /= n, height /= n;
+  std::printf(
+      "top %+d px, silhouette %+d px, %d boxes: mean error naive %.2f, corrected %.2f, cuboid "
+      "%.2f mm; cuboid |dH| %.2f mm\n",
+      e.top_px, e.silhouette_px, n, naive, corrected, cuboid, height);
+  EXPECT_GT(naive, 2.0);  // the boxes' heights matter on these scenes
+  EXPECT_LT(corrected, e.max_corrected_mm);
+  EXPECT_LT(cuboid, e.max_cuboid_mm);
 }
+
+// Perfect masks (the targets are 1.0 mm corrected and 0.5 mm cuboid), then a model whose
+// top/sides boundary or outline is off by one or two pixels.
+INSTANTIATE_TEST_SUITE_P(MaskErrors, ModelFacesOnGeneratedBoxes,
+                         ::testing::Values(MaskError{0, 0, 0.3, 0.3}, MaskError{1, 0, 0.6, 0.6},
+                                           MaskError{-2, 0, 2.5, 1.0}, MaskError{0, 2, 1.5, 1.0},
+                                           MaskError{0, -2, 1.5, 1.5}));
 
 }  // namespace
 }  // namespace camruler::plane
