@@ -193,6 +193,25 @@ TEST(YoloSegmenter, RunsAtAnotherInputSize) {
   EXPECT_EQ(cv::countNonZero(mask ^ region({128, 128}, white)), 0);
 }
 
+TEST(YoloSegmenter, RunsARectangularInput) {
+  // 128 x 64 frames at a 128 x 64 input: prototypes 32 x 16, the crop scaled per axis.
+  YoloOptions o;
+  o.model_bytes = fake_yolo_segment({});
+  o.input_size = 128;
+  o.input_height = 64;
+  std::string error;
+  auto segmenter = YoloSegmenter::create(o, &error);
+  ASSERT_TRUE(segmenter) << error;
+  EXPECT_EQ(segmenter->input_height(), 64);
+  const cv::Rect white(48, 8, 16, 16);
+  const auto found = segmenter->segment(black(128, 64, {white}));
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_NEAR(found[0].detection.box_in_image.x, 32, 1e-3);
+  EXPECT_NEAR(found[0].detection.box_in_image.y, 0, 1e-3);
+  const cv::Mat mask = full_mask(found[0].mask, {128, 64});
+  EXPECT_EQ(cv::countNonZero(mask ^ without_corners(region({128, 64}, white), white)), 0);
+}
+
 TEST(YoloSegmenter, RefusesDetectModelsAndTheDetectorRefusesSegmentModels) {
   std::string error;
   EXPECT_FALSE(make(fake_yolo_detect({}), 0, &error));
