@@ -115,6 +115,23 @@ void level_candidates(const HeadLevel& level, std::size_t level_index, int nc, i
   }
 }
 
+// The nm mask coefficients of one anchor (its level's coefficient tensor at its cell).
+std::vector<float> coefficients_of(const SegmentOutputs& outs, const Anchored& a, int nm) {
+  const cv::Mat& m = outs.coeffs[a.level];
+  const std::size_t plane = std::size_t(m.size[2]) * m.size[3];
+  std::vector<float> c(static_cast<std::size_t>(nm), 0.0f);
+  for (int j = 0; j < nm; ++j) c[std::size_t(j)] = m.ptr<float>(0)[j * plane + a.cell];
+  return c;
+}
+
+// 8-bit gray and BGRA as BGR; empty for anything else.
+cv::Mat as_bgr(const cv::Mat& image) {
+  cv::Mat bgr = image;
+  if (image.type() == CV_8UC1) cv::cvtColor(image, bgr, cv::COLOR_GRAY2BGR);
+  if (image.type() == CV_8UC4) cv::cvtColor(image, bgr, cv::COLOR_BGRA2BGR);
+  return bgr.type() == CV_8UC3 ? bgr : cv::Mat();
+}
+
 }  // namespace
 
 struct YoloSegmenter::Impl {
@@ -220,10 +237,8 @@ std::vector<SegmentedDetection> YoloSegmenter::Impl::run(const cv::Mat& image, b
   timings = {};
   if (image.empty()) return {};
   const auto t0 = Clock::now();
-  cv::Mat bgr = image;
-  if (image.type() == CV_8UC1) cv::cvtColor(image, bgr, cv::COLOR_GRAY2BGR);
-  if (image.type() == CV_8UC4) cv::cvtColor(image, bgr, cv::COLOR_BGRA2BGR);
-  if (bgr.type() != CV_8UC3) return {};
+  const cv::Mat bgr = as_bgr(image);
+  if (bgr.empty()) return {};
   const Letterbox lb = letterbox_for(bgr.size(), input);
   // RGB, 1/255, NCHW float: Ultralytics' preprocess.
   const cv::Mat blob = cv::dnn::blobFromImage(letterbox_image(bgr, lb), 1.0 / 255, cv::Size(),
@@ -248,18 +263,13 @@ std::vector<SegmentedDetection> YoloSegmenter::Impl::run(const cv::Mat& image, b
   const cv::Mat& p = outs->protos;
   const PrototypeTensor protos{p.ptr<float>(0), p.size[1], p.size[2], p.size[3]};
   std::vector<SegmentedDetection> found;
-  std::vector<float> coeffs(static_cast<std::size_t>(num_masks), 0.0f);
   for (int k : nms(candidates, nms_options)) {
     const Candidate& c = candidates[std::size_t(k)];
     SegmentedDetection s;
     s.detection = {image_from_input(c.box, lb), c.class_id, info.names[std::size_t(c.class_id)],
                    c.score};
     if (with_masks) {
-      const Anchored& a = anchors[std::size_t(k)];
-      const cv::Mat& m = outs->coeffs[a.level];
-      const std::size_t plane = std::size_t(m.size[2]) * m.size[3];
-      for (int j = 0; j < num_masks; ++j)
-        coeffs[std::size_t(j)] = m.ptr<float>(0)[j * plane + a.cell];
+      const auto coeffs = coefficients_of(*outs, anchors[std::size_t(k)], num_masks);
       s.mask = instance_mask_in_image(protos, coeffs.data(), c.box, lb);
     }
     found.push_back(std::move(s));
