@@ -33,7 +33,7 @@ struct EvalLocateArgs {
   bool no_intrinsics = false;
   bool shadows = false;
   int k = 0;
-  std::string anchor = "top";
+  std::string anchor = "half";
   std::string height = "edges";
   std::string finder = "sb";
   bool quiet = false;
@@ -256,7 +256,7 @@ RunFn setup_eval_locate(CLI::App& sub) {
       "--k", args->k,
       "Algorithm 2's candidate count (default 0: all of E_l; the paper: a neighbourhood)");
   sub.add_option("--anchor", args->anchor,
-                 "top (top face + V_ul, default) or half (silhouette + V_ul/2)");
+                 "half (silhouette centre + V_ul/2, default) or top (top face + V_ul)");
   sub.add_option("--height", args->height,
                  "Height for the corrected centre: edges (fitted to E_u and E_l, default) or "
                  "shift (read from V_ul)");

@@ -37,7 +37,7 @@ struct LocateArgs {
   std::string json;
   std::string annotate;
   int k = 0;
-  std::string anchor = "top";
+  std::string anchor = "half";
   bool no_cuboid = false;
 };
 
@@ -235,7 +235,7 @@ RunFn setup_locate(CLI::App& sub) {
       "--k", args->k,
       "Algorithm 2's candidate count (default 0: all of E_l; the paper: a neighbourhood)");
   sub.add_option("--anchor", args->anchor,
-                 "top (top face + V_ul, default) or half (silhouette centre + V_ul/2)");
+                 "half (silhouette centre + V_ul/2, default) or top (top face + V_ul)");
   sub.add_flag("--no-cuboid", args->no_cuboid, "Skip the cuboid fit");
   return [args] { return run_locate(*args); };
 }

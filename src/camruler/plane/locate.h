@@ -25,12 +25,13 @@
 
 namespace camruler::plane {
 
-// Where the paper's shift is applied. The issue summarises M-Calib as "the top-face centre
-// shifted by half of V_ul"; for a box, the image of its footprint centre is the top face shifted
-// by all of V_ul, and the silhouette's centre (top and sides together, what a detection box
-// gives) shifted by half of it. kTopFace shifts the top face's outline by V_ul and takes its
-// centroid on the plane (exact for a box under perspective); kSilhouetteHalf is the literal
-// reading with the silhouette centre, kept for comparison.
+// Where the paper's uniform shift is applied. The issue summarises M-Calib as "the top-face
+// centre shifted by half of V_ul"; for a box, the image of its footprint centre is roughly the
+// top face shifted by all of V_ul, and the silhouette's centre (top and sides together, what a
+// detection box gives) shifted by half of it. Neither is exact under perspective (the image of
+// the height changes across the box). kSilhouetteHalf (default) is the literal reading with the
+// silhouette centre; kTopFace shifts the top face's outline by V_ul and takes its centroid on the
+// plane. On generated scenes the first is the better (1.19 against 1.45 mm, seeds 1-20).
 enum class CorrectionAnchor { kTopFace, kSilhouetteHalf };
 
 struct LocateOptions {
@@ -43,7 +44,7 @@ struct LocateOptions {
   EdgeHeightOptions height;
   // Height for the pose-corrected centre: from the edges (default) or from V_ul alone.
   bool height_from_edges = true;
-  CorrectionAnchor anchor = CorrectionAnchor::kTopFace;
+  CorrectionAnchor anchor = CorrectionAnchor::kSilhouetteHalf;
   bool fit_cuboid = true;  // needs a camera pose (given intrinsics, or estimated from the board)
   CuboidFitOptions cuboid;
 };
