@@ -4,13 +4,13 @@
 #include "camruler/detect/nms.h"
 #include "camruler/detect/yolo_graph.h"
 #include "camruler/detect/yolo_head.h"
+#include "camruler/detect/yolo_options_check.h"
 
 #include <opencv2/dnn.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <chrono>
-#include <fstream>
 #include <iterator>
 
 namespace camruler::detect {
@@ -45,42 +45,15 @@ bool fail(std::string* error, const std::string& why) {
   return false;
 }
 
-// The model's bytes from options (file or memory), or false with a reason.
-bool model_bytes(const YoloOptions& options, std::vector<uint8_t>* bytes, std::string* error) {
-  if (!options.model_bytes.empty()) {
-    *bytes = options.model_bytes;
-    return true;
-  }
-  if (options.model_path.empty()) return fail(error, "no model file was given");
-  std::ifstream in(options.model_path, std::ios::binary);
-  if (!in) return fail(error, "the model file '" + options.model_path + "' cannot be opened");
-  bytes->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  if (in.bad()) return fail(error, "the model file '" + options.model_path + "' cannot be read");
-  return true;
-}
-
-bool check_options(const YoloOptions& o, std::string* error) {
-  if (!(o.conf_threshold >= 0 && o.conf_threshold <= 1))
-    return fail(error, "the confidence threshold must be between 0 and 1");
-  if (!(o.iou_threshold >= 0 && o.iou_threshold <= 1))
-    return fail(error, "the IoU threshold must be between 0 and 1");
-  for (const auto& [name, t] : o.class_conf) {
-    if (!(t >= 0 && t <= 1))
-      return fail(error, "the confidence gate of class '" + name + "' must be between 0 and 1");
-  }
-  if (o.input_size < 0 || o.input_size > 8192 || o.input_height < 0 || o.input_height > 8192)
-    return fail(error, "the input size must be 0 (the model's own) or a multiple of 32");
-  if (o.max_batch < 1) return fail(error, "the batch size must be at least 1");
-  if (o.max_detections < 1) return fail(error, "the maximum number of detections must be >= 1");
-  return true;
-}
-
 std::optional<PreparedYoloGraph> prepare(const YoloOptions& options, std::string* error) {
-  if (!check_options(options, error)) return std::nullopt;
-  std::vector<uint8_t> bytes;
-  if (!model_bytes(options, &bytes, error)) return std::nullopt;
+  if (const std::string problem = yolo_options_problem(options); !problem.empty()) {
+    fail(error, problem);
+    return std::nullopt;
+  }
+  const auto bytes = read_yolo_model(options, error);
+  if (!bytes) return std::nullopt;
   std::string why;
-  auto prepared = prepare_yolo_graph(bytes, options.input_size, options.input_height, &why);
+  auto prepared = prepare_yolo_graph(*bytes, options.input_size, options.input_height, &why);
   if (!prepared && error) {
     *error = options.model_bytes.empty() ? "'" + options.model_path + "': " + why : why;
   }
@@ -131,11 +104,7 @@ std::unique_ptr<YoloDetector> YoloDetector::create(const YoloOptions& options, s
   impl->info = prepared->info;
   impl->input = {prepared->input_width, prepared->input_height};
   impl->num_classes = prepared->num_classes;
-  impl->class_thresholds.assign(std::size_t(impl->num_classes), options.conf_threshold);
-  for (const auto& [name, t] : options.class_conf) {
-    auto it = std::find(impl->info.names.begin(), impl->info.names.end(), name);
-    if (it != impl->info.names.end()) impl->class_thresholds[it - impl->info.names.begin()] = t;
-  }
+  impl->class_thresholds = class_thresholds_for(options, impl->info.names, impl->num_classes);
   if (options.threads > 0) cv::setNumThreads(options.threads);
   const std::string where = options.model_bytes.empty() ? "'" + options.model_path + "': " : "";
   try {

@@ -4,6 +4,7 @@
 #include "camruler/detect/nms.h"
 #include "camruler/detect/yolo_graph.h"
 #include "camruler/detect/yolo_head.h"
+#include "camruler/detect/yolo_options_check.h"
 
 #include <opencv2/dnn.hpp>
 #include <opencv2/imgproc.hpp>
@@ -11,8 +12,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <fstream>
-#include <iterator>
 #include <optional>
 
 namespace camruler::detect {
@@ -21,33 +20,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-}
-
-// The model's bytes from options (memory or file), or nullopt with *error set.
-std::optional<std::vector<uint8_t>> read_model(const YoloOptions& o, std::string* error) {
-  if (!o.model_bytes.empty()) return o.model_bytes;
-  *error = o.model_path.empty() ? "no model file was given"
-                                : "the model file '" + o.model_path + "' cannot be opened";
-  std::ifstream in(o.model_path, std::ios::binary);
-  if (o.model_path.empty() || !in) return std::nullopt;
-  std::vector<uint8_t> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  *error = "the model file '" + o.model_path + "' cannot be read";
-  if (in.bad()) return std::nullopt;
-  error->clear();
-  return bytes;
-}
-
-std::string check_options(const YoloOptions& o) {
-  if (!(o.conf_threshold >= 0 && o.conf_threshold <= 1))
-    return "the confidence threshold must be between 0 and 1";
-  if (!(o.iou_threshold >= 0 && o.iou_threshold <= 1))
-    return "the IoU threshold must be between 0 and 1";
-  for (const auto& [name, t] : o.class_conf)
-    if (!(t >= 0 && t <= 1)) return "the confidence gate of class '" + name + "' must be in [0, 1]";
-  if (o.input_size < 0 || o.input_size > 8192 || o.input_height < 0 || o.input_height > 8192)
-    return "the input size must be 0 (the model's own) or a multiple of 32";
-  if (o.max_detections < 1) return "the maximum number of detections must be >= 1";
-  return {};
 }
 
 // The cut graph's outputs told apart by shape: the detect levels have 4 * reg_max + nc
@@ -159,14 +131,14 @@ std::optional<SegmentOutputs> YoloSegmenter::Impl::forward(const cv::Mat& blob) 
 
 std::unique_ptr<YoloSegmenter> YoloSegmenter::create(const YoloOptions& options,
                                                      std::string* error) {
-  std::string why = check_options(options);
+  std::string why = yolo_options_problem(options);
   const std::string where = options.model_bytes.empty() ? "'" + options.model_path + "': " : "";
   auto failed = [&](const std::string& text) -> std::unique_ptr<YoloSegmenter> {
     if (error) *error = text;
     return nullptr;
   };
   if (!why.empty()) return failed(why);
-  const auto bytes = read_model(options, &why);
+  const auto bytes = read_yolo_model(options, &why);
   if (!bytes) return failed(why);
   auto prepared =
       prepare_yolo_segment_graph(*bytes, options.input_size, options.input_height, &why);
@@ -178,11 +150,7 @@ std::unique_ptr<YoloSegmenter> YoloSegmenter::create(const YoloOptions& options,
   impl->input = {prepared->input_width, prepared->input_height};
   impl->num_classes = prepared->num_classes;
   impl->num_masks = prepared->num_masks;
-  impl->class_thresholds.assign(std::size_t(impl->num_classes), options.conf_threshold);
-  for (const auto& [name, t] : options.class_conf) {
-    auto it = std::find(impl->info.names.begin(), impl->info.names.end(), name);
-    if (it != impl->info.names.end()) impl->class_thresholds[it - impl->info.names.begin()] = t;
-  }
+  impl->class_thresholds = class_thresholds_for(options, impl->info.names, impl->num_classes);
   if (options.threads > 0) cv::setNumThreads(options.threads);
   try {
     impl->net = cv::dnn::readNetFromONNX(prepared->onnx);
