@@ -17,6 +17,7 @@
 #include "camruler/io/image_loader.h"
 #include "camruler/stereo/box_occlusion.h"
 #include "camruler/stereo/distance_model.h"
+#include "camruler/stereo/kitti_difficulty.h"
 #include "camruler/stereo/ncc_matcher.h"
 #include "camruler/stereo/synthetic_evaluation.h"
 #include "camruler/stereo/visible_surface.h"
@@ -119,6 +120,7 @@ struct KittiRow {
   std::string frame, type;
   int occluded = 0;
   double truncated = 0;
+  double box_height_px = 0;
   double truth_m = 0, center_m = 0, estimate_m = 0, disparity = 0, score = 0;
   double truth_occluded_percent = 0;  // rays through the 2D box that hit another box first
   bool truth_hidden = false;          // no ray sees the box first: the truth is its hidden surface
@@ -182,6 +184,7 @@ int eval_kitti(const std::string& dir, const stereo::MatchOptions& match, bool o
       row.type = o.type;
       row.occluded = o.occluded;
       row.truncated = o.truncated;
+      row.box_height_px = o.box.height;
       row.center_m = boxes[i].bottom_centre_in_camera[2];
       const stereo::VisibleSurface truth =
           stereo::visible_surface_depth(boxes, i, o.box, f, p2(1, 1), p2(0, 2), p2(1, 2));
@@ -257,6 +260,30 @@ int eval_kitti(const std::string& dir, const stereo::MatchOptions& match, bool o
       visible.push_back(stereo::accuracy_percent(r.estimate_m, r.truth_m));
   std::cout << "visible      " << visible.size() << "       " << fixed(mean(visible), 2)
             << "%   (objects not largely occluded, occluded 0-1, and truncated < 0.5)\n";
+  // KITTI's own benchmark levels (cumulative; truncated over 0.5 is in none of them).
+  for (stereo::KittiDifficulty level :
+       {stereo::KittiDifficulty::kEasy, stereo::KittiDifficulty::kModerate,
+        stereo::KittiDifficulty::kHard}) {
+    std::vector<double> v;
+    int missed = 0;
+    for (const KittiRow& r : rows) {
+      if (!stereo::in_kitti_difficulty(r.box_height_px, r.occluded, r.truncated, level)) continue;
+      if (!r.matched) {
+        ++missed;
+        continue;
+      }
+      v.push_back(stereo::accuracy_percent(r.estimate_m, r.truth_m));
+    }
+    const std::string name = stereo::kitti_difficulty_name(level);
+    std::cout << name << std::string(13 - name.size(), ' ') << v.size() << "       "
+              << fixed(mean(v), 2) << "%   (KITTI " << name << ": "
+              << (level == stereo::KittiDifficulty::kEasy
+                      ? "height >= 40 px, occluded 0, truncated <= 0.15"
+                  : level == stereo::KittiDifficulty::kModerate
+                      ? "height >= 25 px, occluded <= 1, truncated <= 0.30"
+                      : "height >= 25 px, occluded <= 2, truncated <= 0.50")
+              << "; " << missed << " unmatched)\n";
+  }
   std::cout << "unmatched    " << unmatched << " (reported, not measured)\n";
   return kExitOk;
 }

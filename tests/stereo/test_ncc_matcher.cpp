@@ -1,6 +1,7 @@
 #include "camruler/stereo/ncc_matcher.h"
 
 #include <gtest/gtest.h>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
@@ -133,6 +134,47 @@ TEST(NccMatcher, PatchesIgnoreTheBackgroundAroundAnObject) {
   // the gate), which is why patches are searched along the whole range by default.
   const StereoMatch whole = match_in_right(left, right, box);
   EXPECT_FALSE(whole.matched && std::abs(whole.disparity_px - 40) < 1) << whole.disparity_px;
+}
+
+TEST(NccMatcher, CoarseToFinePatchesFindWhatTheFullResolutionSearchFinds) {
+  // Large patches (40 x 30 px on a 240 x 180 box) are located on a half-resolution level over
+  // the whole row, then refined at full resolution: the same disparity as searching every
+  // full-resolution position, on a box whose patches see three different depths.
+  const cv::Mat far = texture({900, 400}, 21), near = texture({900, 400}, 22);
+  cv::Mat left = far.clone(), right = shifted(far, 12.4);
+  const cv::Rect near_rect(430, 120, 200, 180);
+  near(near_rect).copyTo(left(near_rect));
+  const cv::Mat near_right = shifted(near, 87.3);
+  near_right(near_rect - cv::Point(87, 0)).copyTo(right(near_rect - cv::Point(87, 0)));
+  MatchOptions coarse;
+  coarse.method = MatchMethod::kPatches;
+  coarse.patch_coarse_above_px = 24;
+  MatchOptions full = coarse;
+  full.patch_coarse_above_px = 100000;
+  const cv::Rect2d box(420, 110, 240, 180);
+  const StereoMatch a = match_in_right(left, right, box, coarse);
+  const StereoMatch b = match_in_right(left, right, box, full);
+  ASSERT_TRUE(a.matched) << a.reason;
+  ASSERT_TRUE(b.matched) << b.reason;
+  EXPECT_NEAR(a.disparity_px, 87.3, 0.15);
+  EXPECT_NEAR(a.disparity_px, b.disparity_px, 0.02);
+  EXPECT_EQ(a.patches_used, b.patches_used);
+}
+
+TEST(NccMatcher, PatchResultsDoNotDependOnTheThreads) {
+  const cv::Mat left = texture({640, 480}, 23);
+  const cv::Mat right = shifted(left, 33.7);
+  MatchOptions options;
+  options.method = MatchMethod::kPatches;
+  const int threads = cv::getNumThreads();
+  cv::setNumThreads(1);
+  const StereoMatch one = match_in_right(left, right, cv::Rect2d(300, 150, 150, 120), options);
+  cv::setNumThreads(threads);
+  const StereoMatch many = match_in_right(left, right, cv::Rect2d(300, 150, 150, 120), options);
+  ASSERT_TRUE(one.matched);
+  EXPECT_EQ(one.disparity_px, many.disparity_px);
+  EXPECT_EQ(one.patches_used, many.patches_used);
+  EXPECT_EQ(one.score, many.score);
 }
 
 }  // namespace

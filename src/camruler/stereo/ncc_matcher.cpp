@@ -1,5 +1,6 @@
 #include "camruler/stereo/ncc_matcher.h"
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -36,6 +37,46 @@ struct Peak {
   double y_sub = 0;
 };
 
+// Where templ correlates best in `image` with its top-left in [x_lo, x_hi] x [y_lo, y_hi] (all
+// inside the image): the correlation scores around that point at full resolution, plus where
+// they start. Templates larger than coarse_above px are first located on a level reduced 2x or
+// 4x over the whole range, then searched at full resolution only around the coarse peak.
+struct ScoreWindow {
+  cv::Mat result;  // CV_32F, TM_CCOEFF_NORMED, top-left (x0, y0)
+  int x0 = 0, y0 = 0;
+};
+
+ScoreWindow search_scores(const cv::Mat& image, const cv::Mat& templ, int x_lo, int x_hi, int y_lo,
+                          int y_hi, int coarse_above) {
+  int sx_lo = x_lo, sx_hi = x_hi, sy_lo = y_lo, sy_hi = y_hi;
+  const int largest = std::max(templ.cols, templ.rows);
+  if (largest > coarse_above && x_hi - x_lo > 16) {
+    const int k = largest > 4 * coarse_above ? 4 : 2;
+    cv::Mat small_t, small_s;
+    cv::resize(templ, small_t, cv::Size(), 1.0 / k, 1.0 / k, cv::INTER_AREA);
+    const cv::Rect strip(x_lo, y_lo, x_hi - x_lo + templ.cols, y_hi - y_lo + templ.rows);
+    cv::resize(image(strip), small_s, cv::Size(), 1.0 / k, 1.0 / k, cv::INTER_AREA);
+    if (small_s.cols >= small_t.cols && small_s.rows >= small_t.rows && small_t.cols >= 4 &&
+        small_t.rows >= 4) {
+      cv::Mat coarse;
+      cv::matchTemplate(small_s, small_t, coarse, cv::TM_CCOEFF_NORMED);
+      cv::Point at;
+      cv::minMaxLoc(coarse, nullptr, nullptr, nullptr, &at);
+      const int cx = x_lo + at.x * k, cy = y_lo + at.y * k;
+      sx_lo = std::max(x_lo, cx - k - 2);
+      sx_hi = std::min(x_hi, cx + k + 2);
+      sy_lo = std::max(y_lo, cy - k - 1);
+      sy_hi = std::min(y_hi, cy + k + 1);
+    }
+  }
+  ScoreWindow w;
+  w.x0 = sx_lo;
+  w.y0 = sy_lo;
+  const cv::Rect strip(sx_lo, sy_lo, sx_hi - sx_lo + templ.cols, sy_hi - sy_lo + templ.rows);
+  cv::matchTemplate(image(strip), templ, w.result, cv::TM_CCOEFF_NORMED);
+  return w;
+}
+
 // Best position of left(t) in the right image with x in [t.x - dmax, t.x - dmin], rows t.y +- band.
 Peak match_rect(const cv::Mat& left, const cv::Mat& right, const cv::Rect& t, double dmin,
                 double dmax, int band, int coarse_above) {
@@ -51,32 +92,8 @@ Peak match_rect(const cv::Mat& left, const cv::Mat& right, const cv::Rect& t, do
     peak.reason = "the box is outside the right image";
     return peak;
   }
-  const cv::Mat templ = left(t);
-  // Restrict the full-resolution search around a coarse peak for large templates.
-  int sx_lo = x_lo_c, sx_hi = x_hi_c, sy_lo = y_lo, sy_hi = y_hi;
-  const int largest = std::max(t.width, t.height);
-  if (largest > coarse_above && x_hi_c - x_lo_c > 16) {
-    const int k = largest > 4 * coarse_above ? 4 : 2;
-    cv::Mat small_t, small_s;
-    cv::resize(templ, small_t, cv::Size(), 1.0 / k, 1.0 / k, cv::INTER_AREA);
-    const cv::Rect strip(x_lo_c, y_lo, x_hi_c - x_lo_c + t.width, y_hi - y_lo + t.height);
-    cv::resize(right(strip), small_s, cv::Size(), 1.0 / k, 1.0 / k, cv::INTER_AREA);
-    if (small_s.cols >= small_t.cols && small_s.rows >= small_t.rows && small_t.cols >= 4 &&
-        small_t.rows >= 4) {
-      cv::Mat coarse;
-      cv::matchTemplate(small_s, small_t, coarse, cv::TM_CCOEFF_NORMED);
-      cv::Point at;
-      cv::minMaxLoc(coarse, nullptr, nullptr, nullptr, &at);
-      const int cx = x_lo_c + at.x * k, cy = y_lo + at.y * k;
-      sx_lo = std::max(x_lo_c, cx - k - 2);
-      sx_hi = std::min(x_hi_c, cx + k + 2);
-      sy_lo = std::max(y_lo, cy - k - 1);
-      sy_hi = std::min(y_hi, cy + k + 1);
-    }
-  }
-  const cv::Rect strip(sx_lo, sy_lo, sx_hi - sx_lo + t.width, sy_hi - sy_lo + t.height);
-  cv::Mat result;
-  cv::matchTemplate(right(strip), templ, result, cv::TM_CCOEFF_NORMED);
+  const ScoreWindow w = search_scores(right, left(t), x_lo_c, x_hi_c, y_lo, y_hi, coarse_above);
+  const cv::Mat& result = w.result;
   double best = 0;
   cv::Point at;
   cv::minMaxLoc(result, nullptr, &best, nullptr, &at);
@@ -85,8 +102,8 @@ Peak match_rect(const cv::Mat& left, const cv::Mat& right, const cv::Rect& t, do
     return peak;
   }
   peak.score = best;
-  peak.x_int = sx_lo + at.x;
-  const int y_int = sy_lo + at.y;
+  peak.x_int = w.x0 + at.x;
+  const int y_int = w.y0 + at.y;
   // A peak on the search range's large-disparity end: the true match may lie beyond it.
   if (peak.x_int == x_lo_c && (x_lo_c > x_lo || x_lo_c == 0)) {
     peak.reason = "the object leaves the right image";
@@ -120,7 +137,8 @@ double stddev_of(const cv::Mat& m) {
 // A small patch can correlate well with some other stretch of the row; that match rarely
 // correlates best back with its origin.
 bool back_match_agrees(const cv::Mat& left, const cv::Mat& right, const cv::Rect& patch_in_left,
-                       double x_in_right, double dmin, double dmax, int band, double tolerance_px) {
+                       double x_in_right, double dmin, double dmax, int band, double tolerance_px,
+                       int coarse_above) {
   const int xr = int(std::lround(x_in_right));
   const int yr = patch_in_left.y;
   const cv::Rect r(xr, yr, patch_in_left.width, patch_in_left.height);
@@ -129,12 +147,10 @@ bool back_match_agrees(const cv::Mat& left, const cv::Mat& right, const cv::Rect
   const int x_hi = std::min(left.cols - r.width, xr + int(std::ceil(dmax)));
   const int y_lo = std::max(0, yr - band), y_hi = std::min(left.rows - r.height, yr + band);
   if (x_hi < x_lo || y_hi < y_lo) return false;
-  const cv::Rect strip(x_lo, y_lo, x_hi - x_lo + r.width, y_hi - y_lo + r.height);
-  cv::Mat result;
-  cv::matchTemplate(left(strip), right(r), result, cv::TM_CCOEFF_NORMED);
+  const ScoreWindow w = search_scores(left, right(r), x_lo, x_hi, y_lo, y_hi, coarse_above);
   cv::Point at;
-  cv::minMaxLoc(result, nullptr, nullptr, nullptr, &at);
-  return std::abs(x_lo + at.x - patch_in_left.x) <= tolerance_px;
+  cv::minMaxLoc(w.result, nullptr, nullptr, nullptr, &at);
+  return std::abs(w.x0 + at.x - patch_in_left.x) <= tolerance_px;
 }
 
 // d = a u + c through the points with the most inliers (|d - fit| <= tolerance(fit)), then
@@ -306,23 +322,40 @@ StereoMatch match_in_right(const cv::Mat& left_gray, const cv::Mat& right_gray,
         patch_dmax = std::min(dmax, 1.6 * d + 8);
       }
     }
+    // Each patch on its own (in parallel; the results are gathered in patch order, so the
+    // outcome does not depend on the threads).
+    struct PatchResult {
+      bool ok = false;
+      double disparity = 0, score = 0, row = 0;
+    };
+    std::vector<PatchResult> results(patches.size());
+    const int patch_coarse =
+        options.patch_coarse_above_px > 0 ? options.patch_coarse_above_px : options.coarse_above_px;
+    cv::parallel_for_(cv::Range(0, int(patches.size())), [&](const cv::Range& range) {
+      for (int k = range.start; k < range.end; ++k) {
+        const cv::Rect& p = patches[size_t(k)];
+        if (stddev_of(left_gray(p)) < options.min_patch_stddev) continue;
+        const double reach = std::min(patch_dmax, double(p.x));
+        if (reach <= patch_dmin) continue;  // this patch leaves the right image
+        const Peak peak =
+            match_rect(left_gray, right_gray, p, patch_dmin, reach, options.band_px, patch_coarse);
+        if (!peak.ok || peak.score < options.min_score) continue;
+        if (options.left_right_check &&
+            !back_match_agrees(left_gray, right_gray, p, peak.x_sub, patch_dmin, patch_dmax,
+                               options.band_px, 1.0, patch_coarse))
+          continue;
+        results[size_t(k)] = {true, p.x - peak.x_sub, peak.score, peak.y_sub - p.y};
+      }
+    });
     std::vector<double> disparities, scores, rows;
     std::vector<cv::Point2d> centres;
-    for (const cv::Rect& p : patches) {
-      if (stddev_of(left_gray(p)) < options.min_patch_stddev) continue;
-      const double reach = std::min(patch_dmax, double(p.x));
-      if (reach <= patch_dmin) continue;  // this patch leaves the right image
-      const Peak peak = match_rect(left_gray, right_gray, p, patch_dmin, reach, options.band_px,
-                                   options.coarse_above_px);
-      if (!peak.ok || peak.score < options.min_score) continue;
-      if (options.left_right_check &&
-          !back_match_agrees(left_gray, right_gray, p, peak.x_sub, patch_dmin, patch_dmax,
-                             options.band_px, 1.0))
-        continue;
-      disparities.push_back(p.x - peak.x_sub);
+    for (size_t k = 0; k < patches.size(); ++k) {
+      if (!results[k].ok) continue;
+      const cv::Rect& p = patches[k];
+      disparities.push_back(results[k].disparity);
       centres.emplace_back(p.x + 0.5 * p.width, p.y + 0.5 * p.height);
-      scores.push_back(peak.score);
-      rows.push_back(peak.y_sub - p.y);
+      scores.push_back(results[k].score);
+      rows.push_back(results[k].row);
     }
     if (disparities.size() < 3) {
       match.reason = "too few patches of the box matched above the score gate";

@@ -52,6 +52,9 @@ struct MatchOptions {
   // Templates larger than this (px) are first matched on a reduced pyramid level, then refined
   // at full resolution around the coarse peak (same result on textured objects, much faster).
   int coarse_above_px = 48;
+  // kPatches: the same for each patch and its left-right check, which search the whole row.
+  // 0 or less: the patches use coarse_above_px too.
+  int patch_coarse_above_px = 24;
 };
 
 struct StereoMatch {
