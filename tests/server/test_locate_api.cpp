@@ -81,7 +81,7 @@ TEST_F(LocateApiTest, LocatesTheBoxesAsTheLibraryDoes) {
 TEST_F(LocateApiTest, BadFieldsAndWrongSizesAreRefused) {
   const std::string photo = png(scene_.bgr);
   for (const auto& [field, value] : std::vector<std::pair<std::string, std::string>>{
-           {"k", "0"}, {"k", "12x"}, {"anchor", "middle"}, {"cuboid", "yes"}, {"colour", "red"}}) {
+           {"k", "-1"}, {"k", "12x"}, {"anchor", "middle"}, {"cuboid", "yes"}, {"colour", "red"}}) {
     auto res = post(photo, {{field, value}});
     ASSERT_TRUE(res);
     EXPECT_EQ(res->status, 400) << field << "=" << value;

@@ -26,15 +26,16 @@ UploadHandler make_locate_handler(LocateServiceOptions options) {
     std::string detector_choice = "auto";
     for (const auto& [key, value] : upload.fields) {
       if (key == "k") {
-        int k = 0;
+        int k = -1;  // 0 is valid: every point of E_l (the default)
         try {
           size_t used = 0;
           k = std::stoi(value, &used);
-          if (used != value.size()) k = 0;
+          if (used != value.size()) k = -1;
         } catch (const std::exception&) {
-          k = 0;
+          k = -1;
         }
-        if (k < 1 || k > 10000) return bad_field(key, "must be a whole number from 1 to 10000.");
+        if (k < 0 || k > 10000)
+          return bad_field(key, "must be a whole number from 0 (all of E_l) to 10000.");
         locate.k = k;
       } else if (key == "anchor") {
         if (value == "top")
