@@ -328,7 +328,8 @@ int eval_middlebury(const std::string& dir, stereo::MatchOptions match) {
             << kPatch << " px templates every " << kStep << " px, non-occluded, textured), gate "
             << fixed(match.min_score, 2) << "\n";
   std::cout
-      << "scene          points matched  mean |err| px  median px  within 1 px  within 0.5 px\n";
+      << "scene          points matched  mean |err| px  median px  within 1 px  within 0.5 px  "
+         "signed median px (within 1 px)\n";
   for (const fs::path& scene : scenes) {
     const cv::Mat l = cv::imread((scene / "im0.png").string(), cv::IMREAD_GRAYSCALE);
     const cv::Mat r = cv::imread((scene / "im1.png").string(), cv::IMREAD_GRAYSCALE);
@@ -339,7 +340,7 @@ int eval_middlebury(const std::string& dir, stereo::MatchOptions match) {
       continue;
     }
     int points = 0, matched = 0, within1 = 0, within05 = 0;
-    std::vector<double> errors;
+    std::vector<double> errors, signed_close;  // signed: measured - true, of the good matches
     for (int y = kPatch; y + kPatch < l.rows; y += kStep)
       for (int x = kPatch; x + kPatch < l.cols; x += kStep) {
         const float d = gt->at<float>(y, x);
@@ -355,6 +356,7 @@ int eval_middlebury(const std::string& dir, stereo::MatchOptions match) {
         ++matched;
         const double err = std::abs(m.disparity_px - d);
         errors.push_back(err);
+        if (err <= 1) signed_close.push_back(m.disparity_px - d);
         within1 += err <= 1;
         within05 += err <= 0.5;
       }
@@ -366,7 +368,8 @@ int eval_middlebury(const std::string& dir, stereo::MatchOptions match) {
               << matched << "      " << fixed(mean_err, 2) << "           "
               << fixed(median_of(errors), 2) << "       "
               << fixed(100.0 * within1 / std::max(1, matched), 1) << "%       "
-              << fixed(100.0 * within05 / std::max(1, matched), 1) << "%\n";
+              << fixed(100.0 * within05 / std::max(1, matched), 1) << "%         "
+              << fixed(median_of(signed_close), 3) << "\n";
   }
   return kExitOk;
 }

@@ -62,6 +62,8 @@ TEST_P(KnownShift, PatchesFindItToATenthOfAPixel) {
   ASSERT_TRUE(m.matched) << m.reason;
   EXPECT_NEAR(m.disparity_px, shift, 0.1);
   EXPECT_GE(m.patches_used, 10);
+  // One depth: the whole box finds it, and the patches search only around it.
+  EXPECT_TRUE(m.patch_range_narrowed);
 }
 
 INSTANTIATE_TEST_SUITE_P(Shifts, KnownShift, ::testing::Values(3.0, 10.25, 17.5, 42.8, 120.6));
@@ -131,9 +133,14 @@ TEST(NccMatcher, PatchesIgnoreTheBackgroundAroundAnObject) {
   ASSERT_TRUE(patches.matched) << patches.reason;
   EXPECT_NEAR(patches.disparity_px, 40, 0.2);
   // The whole box does not find the object's disparity here (it is pulled off or falls below
-  // the gate), which is why patches are searched along the whole range by default.
+  // the gate), so the patches cannot keep to a range around it: they search the whole row.
   const StereoMatch whole = match_in_right(left, right, box);
   EXPECT_FALSE(whole.matched && std::abs(whole.disparity_px - 40) < 1) << whole.disparity_px;
+  EXPECT_FALSE(patches.patch_range_narrowed);
+  options.patch_range_from_box = false;
+  const StereoMatch everywhere = match_in_right(left, right, box, options);
+  ASSERT_TRUE(everywhere.matched);
+  EXPECT_DOUBLE_EQ(everywhere.disparity_px, patches.disparity_px);
 }
 
 TEST(NccMatcher, CoarseToFinePatchesFindWhatTheFullResolutionSearchFinds) {

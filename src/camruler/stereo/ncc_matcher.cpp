@@ -35,6 +35,7 @@ struct Peak {
   int x_int = 0;     // template top-left in the right image at the integer peak
   double x_sub = 0;  // ... refined
   double y_sub = 0;
+  bool at_range_end = false;  // the best score lies on either end of [dmin, dmax]
 };
 
 // Where templ correlates best in `image` with its top-left in [x_lo, x_hi] x [y_lo, y_hi] (all
@@ -111,8 +112,10 @@ Peak match_rect(const cv::Mat& left, const cv::Mat& right, const cv::Rect& t, do
   }
   if (peak.x_int == x_lo && dmax > dmin) {
     peak.reason = "the disparity is at the end of the search range";
+    peak.at_range_end = true;
     return peak;
   }
+  peak.at_range_end = peak.x_int == x_hi && dmax > dmin;
   const float* row = result.ptr<float>(at.y);
   double dx = 0, dy = 0;
   if (at.x > 0 && at.x + 1 < result.cols)
@@ -310,43 +313,61 @@ StereoMatch match_in_right(const cv::Mat& left_gray, const cv::Mat& right_gray,
       pw = std::max(7, pw * 2 / 3);
       ph = std::max(7, ph * 2 / 3);
     }
+    // Each patch on its own over [lo, hi] (in parallel; the results are gathered in patch order,
+    // so the outcome does not depend on the threads). range_end_hits: patches whose best score
+    // lies on an end of the range, where the true match may lie beyond it.
+    struct PatchResult {
+      bool ok = false;
+      double disparity = 0, score = 0, row = 0;
+    };
+    const int patch_coarse =
+        options.patch_coarse_above_px > 0 ? options.patch_coarse_above_px : options.coarse_above_px;
+    auto match_patches = [&](double lo, double hi, int* range_end_hits) {
+      std::vector<PatchResult> results(patches.size());
+      std::vector<uchar> at_end(patches.size(), 0);
+      cv::parallel_for_(cv::Range(0, int(patches.size())), [&](const cv::Range& range) {
+        for (int k = range.start; k < range.end; ++k) {
+          const cv::Rect& p = patches[size_t(k)];
+          if (stddev_of(left_gray(p)) < options.min_patch_stddev) continue;
+          const double reach = std::min(hi, double(p.x));
+          if (reach <= lo) continue;  // this patch leaves the right image
+          const Peak peak =
+              match_rect(left_gray, right_gray, p, lo, reach, options.band_px, patch_coarse);
+          at_end[size_t(k)] = peak.at_range_end && (peak.ok || reach == hi);
+          if (!peak.ok || peak.score < options.min_score) continue;
+          if (options.left_right_check &&
+              !back_match_agrees(left_gray, right_gray, p, peak.x_sub, dmin, dmax, options.band_px, 1.0,
+                                 patch_coarse))
+            continue;
+          results[size_t(k)] = {true, p.x - peak.x_sub, peak.score, peak.y_sub - p.y};
+        }
+      });
+      *range_end_hits = cv::countNonZero(at_end);
+      return results;
+    };
     // The whole box's match, background and all, is near the object's disparity: the patches
-    // search around it rather than along the whole row (several times faster on wide images).
-    double patch_dmin = dmin, patch_dmax = dmax;
+    // search around it first rather than along the whole row (several times faster on wide
+    // images). Where that range cuts off what a patch would find (its best score on an end of
+    // the range: the background pulled the whole box far off, or a slanted object's near end),
+    // all patches search the whole range.
+    std::vector<PatchResult> results;
+    bool narrowed = false;
     if (options.patch_range_from_box) {
       const Peak whole_peak = match_rect(left_gray, right_gray, templ, dmin, dmax, options.band_px,
                                          options.coarse_above_px);
       if (whole_peak.ok && whole_peak.score >= 0.3) {
         const double d = templ.x - whole_peak.x_sub;
-        patch_dmin = std::max(dmin, 0.5 * d - 4);
-        patch_dmax = std::min(dmax, 1.6 * d + 8);
+        const double lo = std::max(dmin, 0.5 * d - 4), hi = std::min(dmax, 1.6 * d + 8);
+        int range_end_hits = 0;
+        if (hi > lo) results = match_patches(lo, hi, &range_end_hits);
+        narrowed = hi > lo && range_end_hits == 0;
       }
     }
-    // Each patch on its own (in parallel; the results are gathered in patch order, so the
-    // outcome does not depend on the threads).
-    struct PatchResult {
-      bool ok = false;
-      double disparity = 0, score = 0, row = 0;
-    };
-    std::vector<PatchResult> results(patches.size());
-    const int patch_coarse =
-        options.patch_coarse_above_px > 0 ? options.patch_coarse_above_px : options.coarse_above_px;
-    cv::parallel_for_(cv::Range(0, int(patches.size())), [&](const cv::Range& range) {
-      for (int k = range.start; k < range.end; ++k) {
-        const cv::Rect& p = patches[size_t(k)];
-        if (stddev_of(left_gray(p)) < options.min_patch_stddev) continue;
-        const double reach = std::min(patch_dmax, double(p.x));
-        if (reach <= patch_dmin) continue;  // this patch leaves the right image
-        const Peak peak =
-            match_rect(left_gray, right_gray, p, patch_dmin, reach, options.band_px, patch_coarse);
-        if (!peak.ok || peak.score < options.min_score) continue;
-        if (options.left_right_check &&
-            !back_match_agrees(left_gray, right_gray, p, peak.x_sub, patch_dmin, patch_dmax,
-                               options.band_px, 1.0, patch_coarse))
-          continue;
-        results[size_t(k)] = {true, p.x - peak.x_sub, peak.score, peak.y_sub - p.y};
-      }
-    });
+    if (!narrowed) {
+      int unused = 0;
+      results = match_patches(dmin, dmax, &unused);
+    }
+    match.patch_range_narrowed = narrowed;
     std::vector<double> disparities, scores, rows;
     std::vector<cv::Point2d> centres;
     for (size_t k = 0; k < patches.size(); ++k) {

@@ -46,9 +46,10 @@ struct MatchOptions {
   // kPatches: the disparity reported is this quantile of the patches in the mode's cluster.
   double foreground_quantile = 0.9;
   // kPatches: search the patches within [0.5 d - 4, 1.6 d + 8] px of the whole box's disparity d
-  // (when the whole box matches with a score of at least 0.3), else along the whole range.
-  // Faster, but wrong when the background dominates the box and pulls d far off.
-  bool patch_range_from_box = false;
+  // (when the whole box matches with a score of at least 0.3) and fall back to the whole range
+  // when any patch's best score lies on an end of that range (the background pulled d off, or
+  // a slanted object reaches beyond it). false: always the whole range.
+  bool patch_range_from_box = true;
   // Templates larger than this (px) are first matched on a reduced pyramid level, then refined
   // at full resolution around the coarse peak (same result on textured objects, much faster).
   int coarse_above_px = 48;
@@ -64,8 +65,9 @@ struct StereoMatch {
   double score = 0;         // correlation coefficient at the peak (kPatches: median)
   double disparity_px = std::numeric_limits<double>::quiet_NaN();        // sub-pixel shift
   double disparity_paper_px = std::numeric_limits<double>::quiet_NaN();  // |x_min_l - x_min_r|
-  double row_offset_px = 0;  // vertical shift of the match (near 0 when rectified)
-  int patches_used = 0;      // kPatches: patches that passed the gates
+  double row_offset_px = 0;           // vertical shift of the match (near 0 when rectified)
+  int patches_used = 0;               // kPatches: patches that passed the gates
+  bool patch_range_narrowed = false;  // kPatches: searched around the whole box's disparity only
 };
 
 // left_gray and right_gray: CV_8UC1 of the same size; box_in_left in left pixels.
