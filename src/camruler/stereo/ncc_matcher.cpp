@@ -315,7 +315,9 @@ StereoMatch match_in_right(const cv::Mat& left_gray, const cv::Mat& right_gray,
     }
     // Each patch on its own over [lo, hi] (in parallel; the results are gathered in patch order,
     // so the outcome does not depend on the threads). range_end_hits: patches whose best score
-    // lies on an end of the range, where the true match may lie beyond it.
+    // lies on an end of the range, where the true match may lie beyond it. The left-right check
+    // always searches the whole range: a patch that also fits some other stretch of the row is
+    // rejected whether or not that stretch lies in [lo, hi].
     struct PatchResult {
       bool ok = false;
       double disparity = 0, score = 0, row = 0;
@@ -336,8 +338,8 @@ StereoMatch match_in_right(const cv::Mat& left_gray, const cv::Mat& right_gray,
           at_end[size_t(k)] = peak.at_range_end && (peak.ok || reach == hi);
           if (!peak.ok || peak.score < options.min_score) continue;
           if (options.left_right_check &&
-              !back_match_agrees(left_gray, right_gray, p, peak.x_sub, dmin, dmax, options.band_px, 1.0,
-                                 patch_coarse))
+              !back_match_agrees(left_gray, right_gray, p, peak.x_sub, dmin, dmax, options.band_px,
+                                 1.0, patch_coarse))
             continue;
           results[size_t(k)] = {true, p.x - peak.x_sub, peak.score, peak.y_sub - p.y};
         }
