@@ -9,6 +9,7 @@
 // people); the right frame is the same photo moved 24 px left (a fronto-parallel scene), so the
 // detector, the tracker and the matcher all do their real work. Needs
 // ../shared/models/yolov8n-coco-opset12.onnx for the detector cases (skipped when absent).
+#include "camruler/detect/frame_parallel_detector.h"
 #include "camruler/detect/letterbox.h"
 #include "camruler/detect/yolo_detector.h"
 #include "camruler/stereo/distance_model.h"
@@ -19,7 +20,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <deque>
 #include <filesystem>
+#include <future>
 #include <memory>
 
 namespace {
@@ -121,6 +124,48 @@ BENCHMARK(BM_StereoPipeline)
     ->MinTime(3.0)
     ->UseRealTime();
 
+// Every left frame detected, two frames in flight (detect::FrameParallelDetector: one detector
+// per core, each single-threaded), the rest as in BM_StereoPipeline with the rectangular input.
+// What `stereo run --detect-workers 2` does. Registered last: it sets OpenCV's thread count to 1.
+void BM_StereoPipelineFrameParallel(benchmark::State& state) {
+  const int workers = int(state.range(0));
+  if (!fs::exists(kModel)) {
+    state.SkipWithError("../shared/models/yolov8n-coco-opset12.onnx is absent");
+    return;
+  }
+  camruler::detect::YoloOptions options;
+  options.model_path = kModel.string();
+  const cv::Size input = camruler::detect::rect_input_size(pair().left.size(), 480);
+  options.input_size = input.width;
+  options.input_height = input.height;
+  std::string error;
+  auto pool = camruler::detect::FrameParallelDetector::create(options, workers, &error);
+  if (!pool) {
+    state.SkipWithError(error.c_str());
+    return;
+  }
+  auto tracker = camruler::track::make_tracker(camruler::track::TrackerConfig::botsort());
+  const auto model = camruler::stereo::DistanceModel::pinhole(550, 75);
+  std::deque<std::future<std::vector<camruler::detect::Detection>>> in_flight;
+  long frames = 0, objects = 0;
+  for (auto _ : state) {
+    while (int(in_flight.size()) < workers) in_flight.push_back(pool->submit(pair().left));
+    const auto found = in_flight.front().get();
+    in_flight.pop_front();
+    cv::Mat lg, rg;
+    cv::cvtColor(pair().left, lg, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(pair().right, rg, cv::COLOR_BGR2GRAY);
+    std::vector<cv::Rect2d> boxes;
+    for (const auto& t : tracker->update(found, pair().left)) boxes.push_back(t.box_in_image);
+    objects += measure(boxes, model);
+    benchmark::DoNotOptimize(lg.data);
+    ++frames;
+  }
+  for (auto& f : in_flight) f.wait();
+  state.counters["fps"] = benchmark::Counter(double(frames), benchmark::Counter::kIsRate);
+  state.counters["objects_per_frame"] = double(objects) / double(std::max(1L, frames));
+}
+
 // The stereo part alone: whole-box and patch NCC matching plus the model, for 6 boxes.
 void BM_StereoMatchOnly(benchmark::State& state) {
   const auto method = state.range(0) ? camruler::stereo::MatchMethod::kPatches
@@ -144,6 +189,12 @@ void BM_StereoMatchOnly(benchmark::State& state) {
   state.counters["fps"] = benchmark::Counter(double(frames), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_StereoMatchOnly)->Arg(0)->Arg(1)->ArgName("patches")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StereoPipelineFrameParallel)
+    ->Arg(2)
+    ->ArgName("workers")
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(3.0)
+    ->UseRealTime();
 
 }  // namespace
 

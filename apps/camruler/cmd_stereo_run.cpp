@@ -7,6 +7,7 @@
 #include "stereo_common.h"
 #include "stereo_input.h"
 
+#include "camruler/detect/frame_parallel_detector.h"
 #include "camruler/detect/letterbox.h"
 #include "camruler/detect/yolo_detector.h"
 #include "camruler/io/mot_io.h"
@@ -25,8 +26,10 @@
 #include <opencv2/videoio.hpp>
 
 #include <chrono>
+#include <deque>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <iostream>
 #include <map>
 
@@ -41,6 +44,7 @@ struct Options {
   bool square = false;
   float conf = 0.25f;
   int detect_every = 1;
+  int detect_workers = 2;
   std::string tracker = "botsort";
   std::string distance_model = "pinhole";
   double focal_px = 0, baseline_mm = 0;
@@ -87,6 +91,10 @@ RunFn setup_stereo_run(CLI::App& sub) {
                "run the detector on imgsz x imgsz; default: the frames' aspect (640x480 at 480: "
                "480x384, as Ultralytics' predictor), the same boxes for a fifth less work");
   sub.add_option("--conf", o->conf, "detector confidence threshold")->capture_default_str();
+  sub.add_option("--detect-workers", o->detect_workers,
+                 "frames detected at once, one per core (each network single-threaded; 1: one "
+                 "frame at a time on all cores); more frames per second for one frame of latency")
+      ->capture_default_str();
   sub.add_option("--detect-every", o->detect_every,
                  "run the detector every N frames; the tracker carries boxes in between")
       ->capture_default_str();
@@ -138,6 +146,10 @@ RunFn setup_stereo_run(CLI::App& sub) {
       std::cerr << me << "--disparity is subpixel or paper.\n";
       return kExitUsage;
     }
+    if (o->detect_workers < 1 || o->detect_workers > 16) {
+      std::cerr << me << "--detect-workers must be 1 to 16.\n";
+      return kExitUsage;
+    }
     if (o->detect_every < 1 || !(o->min_score >= -1 && o->min_score <= 1)) {
       std::cerr << me << "--detect-every must be at least 1 and --min-score in [-1, 1].\n";
       return kExitUsage;
@@ -180,7 +192,8 @@ RunFn setup_stereo_run(CLI::App& sub) {
     }
     // --- detections ---
     std::map<int, std::vector<Object>> supplied;
-    std::unique_ptr<detect::YoloDetector> detector;
+    std::unique_ptr<detect::YoloDetector> detector;       // --detect-workers 1
+    std::unique_ptr<detect::FrameParallelDetector> pool;  // more
     if (!o->boxes.empty()) {
       auto read = io::read_mot_file(o->boxes);
       if (auto* e = std::get_if<io::MotReadError>(&read)) {
@@ -197,7 +210,7 @@ RunFn setup_stereo_run(CLI::App& sub) {
       }
     }
     // The detector is made at the first frame, when its aspect is known (see --square).
-    auto make_detector = [&](cv::Size frame_size, std::string* why) {
+    auto make_detector = [&](cv::Size frame_size, std::string* why) -> bool {
       detect::YoloOptions yo;
       yo.model_path = o->model;
       yo.input_size = o->imgsz;
@@ -207,7 +220,15 @@ RunFn setup_stereo_run(CLI::App& sub) {
         yo.input_height = input.height;
       }
       yo.conf_threshold = o->conf;
-      return detect::YoloDetector::create(yo, why);
+      if (o->detect_workers == 1) {
+        detector = detect::YoloDetector::create(yo, why);
+        return detector != nullptr;
+      }
+      pool = detect::FrameParallelDetector::create(yo, o->detect_workers, why);
+      return pool != nullptr;
+    };
+    auto class_names = [&]() -> const std::vector<std::string>& {
+      return pool ? pool->class_names() : detector->class_names();
     };
     std::unique_ptr<track::MultiObjectTracker> tracker;
     if (o->tracker != "none") {
@@ -250,19 +271,9 @@ RunFn setup_stereo_run(CLI::App& sub) {
     std::vector<track::TrackedObject> carried;  // tracks of the last detection frame
     long frames = 0, matched_total = 0, unmatched_total = 0;
     const auto start = Clock::now();
-    for (;;) {
-      if (o->max_frames > 0 && frames >= o->max_frames) break;
-      auto t = Clock::now();
-      auto pair = source->next(error);
-      if (!error.empty()) {
-        std::cerr << me << error << "\n";
-        return kExitInput;
-      }
-      if (!pair) break;
-      total_ms["capture"] += ms_since(t);
-      ++frames;
-      const cv::Size size = pair->left.size();
-      if (frames == 1 && calib) {
+    // What the first frame's size decides: the calibration check, rectification, the detector.
+    auto first_frame_setup = [&](cv::Size size) -> int {
+      if (calib) {
         if (calib->image_size.area() > 0 && calib->image_size != size) {
           std::cerr << me << "the calibration " << o->calib << " is for " << calib->image_size.width
                     << "x" << calib->image_size.height << " images but the frames are "
@@ -276,27 +287,80 @@ RunFn setup_stereo_run(CLI::App& sub) {
           if (o->distance_model == "pinhole") model.focal_px = calib->focal_px();
         }
       }
-      if (frames == 1 && o->boxes.empty()) {
+      if (o->boxes.empty()) {
         std::string why;
-        detector = make_detector(size, &why);
-        if (!detector) {
+        if (!make_detector(size, &why)) {
           std::cerr << me << why << "\n";
           return kExitModel;
         }
       }
-      if (frames == 1)
-        match.band_px =
-            o->band_px >= 0 ? o->band_px : (rectify || !calib ? 3 : std::max(3, size.height / 20));
-      t = Clock::now();
-      cv::Mat left = pair->left, right = pair->right;
-      if (rectifier) rectifier->rectify(pair->left, pair->right, left, right);
-      total_ms["rectify"] += ms_since(t);
-      // Detection (or supplied boxes) and ids.
+      match.band_px =
+          o->band_px >= 0 ? o->band_px : (rectify || !calib ? 3 : std::max(3, size.height / 20));
+      return 0;
+    };
+    // Frames are read, rectified and (with --detect-workers > 1) handed to the detectors ahead
+    // of the one being tracked and measured, so that several are detected at once.
+    struct Ahead {
+      cv::Mat left, right;
+      std::optional<std::future<std::vector<detect::Detection>>> detections;
+    };
+    std::deque<Ahead> ahead;
+    long read = 0;
+    bool source_done = false;
+    const std::size_t lookahead =
+        o->boxes.empty() && o->detect_workers > 1
+            ? std::size_t(o->detect_workers) * std::size_t(o->detect_every)
+            : 1;
+    // Reads until `lookahead` frames wait; 0, or the exit code of a failure.
+    auto read_ahead = [&]() -> int {
+      while (!source_done && ahead.size() < lookahead) {
+        if (o->max_frames > 0 && read >= o->max_frames) {
+          source_done = true;
+          break;
+        }
+        auto t = Clock::now();
+        auto pair = source->next(error);
+        if (!error.empty()) {
+          std::cerr << me << error << "\n";
+          return kExitInput;
+        }
+        if (!pair) {
+          source_done = true;
+          break;
+        }
+        total_ms["capture"] += ms_since(t);
+        ++read;
+        const cv::Size size = pair->left.size();
+        if (read == 1) {
+          if (const int code = first_frame_setup(size)) return code;
+        }
+        t = Clock::now();
+        Ahead next{pair->left, pair->right, std::nullopt};
+        if (rectifier) rectifier->rectify(pair->left, pair->right, next.left, next.right);
+        total_ms["rectify"] += ms_since(t);
+        if (pool && (read - 1) % o->detect_every == 0) next.detections = pool->submit(next.left);
+        ahead.push_back(std::move(next));
+      }
+      return 0;
+    };
+    for (;;) {
+      if (const int code = read_ahead()) return code;
+      if (ahead.empty()) break;
+      Ahead current = std::move(ahead.front());
+      ahead.pop_front();
+      ++frames;
+      const cv::Mat& left = current.left;
+      const cv::Mat& right = current.right;
+      const cv::Size size = left.size();
+      // Detection (or supplied boxes) and ids. With detectors ahead, "detect" is the wait.
       std::vector<Object> objects;
-      t = Clock::now();
+      auto t = Clock::now();
       std::vector<detect::Detection> detections;
       bool detected = false;
-      if (detector && (frames - 1) % o->detect_every == 0) {
+      if (current.detections) {
+        detections = current.detections->get();
+        detected = true;
+      } else if (detector && (frames - 1) % o->detect_every == 0) {
         detections = detector->detect(left);
         detected = true;
       }
@@ -339,11 +403,11 @@ RunFn setup_stereo_run(CLI::App& sub) {
                                                             tr.class_name, tr.score}});
         }
       }
-      if (detector)
+      if (detector || pool)
         for (Object& obj : objects)
           if (obj.detection.class_name.empty() && obj.detection.class_id >= 0 &&
-              size_t(obj.detection.class_id) < detector->class_names().size())
-            obj.detection.class_name = detector->class_names()[size_t(obj.detection.class_id)];
+              size_t(obj.detection.class_id) < class_names().size())
+            obj.detection.class_name = class_names()[size_t(obj.detection.class_id)];
       total_ms["track"] += ms_since(t);
       // Matching and the model.
       t = Clock::now();
