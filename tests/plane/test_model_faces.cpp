@@ -11,6 +11,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <ostream>
+#include <string>
 
 namespace camruler::plane {
 namespace {
@@ -187,6 +189,10 @@ struct MaskError {
   int top_px = 0, silhouette_px = 0;
   double max_corrected_mm = 0, max_cuboid_mm = 0;
 };
+void PrintTo(const MaskError& e, std::ostream* os) {
+  *os << "top " << e.top_px << " px, outline " << e.silhouette_px << " px, limits "
+      << e.max_corrected_mm << " / " << e.max_cuboid_mm << " mm";
+}
 
 void grow(cv::Mat& mask, int px) {
   if (px == 0) return;
@@ -287,7 +293,15 @@ TEST_P(ModelFacesOnGeneratedBoxes, LocateWithinTolerance) {
 INSTANTIATE_TEST_SUITE_P(MaskErrors, ModelFacesOnGeneratedBoxes,
                          ::testing::Values(MaskError{0, 0, 0.3, 0.3}, MaskError{1, 0, 0.6, 0.6},
                                            MaskError{-2, 0, 2.5, 1.0}, MaskError{0, 2, 1.5, 1.0},
-                                           MaskError{0, -2, 1.5, 1.5}));
+                                           MaskError{0, -2, 1.5, 1.5}),
+                         [](const ::testing::TestParamInfo<MaskError>& info) {
+                           // e.g. "top_plus1_outline_0": readable names in ctest's list.
+                           auto px = [](int v) {
+                             return (v < 0 ? "minus" : "plus") + std::to_string(std::abs(v));
+                           };
+                           return "top_" + px(info.param.top_px) + "_outline_" +
+                                  px(info.param.silhouette_px);
+                         });
 
 }  // namespace
 }  // namespace camruler::plane
