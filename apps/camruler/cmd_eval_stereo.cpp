@@ -46,6 +46,7 @@ struct Options {
   bool per_object = false;
   bool no_occlusion = false;
   double foreground_quantile = stereo::MatchOptions{}.foreground_quantile;
+  int patch_grid = stereo::MatchOptions{}.patch_grid;
   bool synthetic = false;
   uint64_t seed = 1;
 };
@@ -462,6 +463,9 @@ RunFn setup_eval_stereo(CLI::App& sub) {
                  "KITTI, patches: the quantile of the mode's cluster reported (0.5 median, 1 max)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
+  sub.add_option("--patch-grid", o->patch_grid, "KITTI, patches: N x N patches per box")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 16));
   sub.add_flag("--no-occlusion", o->no_occlusion,
                "KITTI: match each box on its own, without leaving out the overlap with boxes in "
                "front of it");
@@ -489,6 +493,7 @@ RunFn setup_eval_stereo(CLI::App& sub) {
     }
     match.band_px = 2;
     match.foreground_quantile = o->foreground_quantile;
+    match.patch_grid = o->patch_grid;
     int rc = kExitOk;
     if (o->synthetic) {
       rc = std::max(rc, eval_synthetic(o->seed));
