@@ -228,10 +228,7 @@ RunFn setup_measure(CLI::App& sub) {
           }
           out.report = measure::measure_image(image, per_image);
           if (exif)
-            out.report.notes.push_back(
-                "focal length from EXIF: " + std::to_string(int(exif->focal_35mm)) +
-                " mm equivalent, " + std::to_string(int(exif->focal_px)) +
-                " px (--focal-px overrides)");
+            out.report.notes.push_back(io::exif_focal_note(*exif) + " (--focal-px overrides)");
           measure::scale_report_pixels(out.report, li.reduction, li.original_size);
           out.exit_code = exit_code_for(out.report.failure);
           if (!out.report.ok()) out.error = args->images[i] + ": " + out.report.message;

@@ -116,4 +116,14 @@ ShapeMetrics compute_shape_metrics(const std::vector<cv::Point2d>& outline_mm) {
   return m;
 }
 
+double polygon_area(const std::vector<cv::Point2d>& p) {
+  double a = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    const auto& u = p[i];
+    const auto& v = p[(i + 1) % p.size()];
+    a += u.x * v.y - v.x * u.y;
+  }
+  return std::abs(a) / 2;
+}
+
 }  // namespace camruler

@@ -24,6 +24,9 @@ struct ShapeMetrics {
 // `outline_mm`: a closed polygon (first point not repeated), at least 3 points.
 ShapeMetrics compute_shape_metrics(const std::vector<cv::Point2d>& outline_mm);
 
+// Area of a closed polygon (shoelace, double precision), whatever its orientation.
+double polygon_area(const std::vector<cv::Point2d>& polygon);
+
 // Eq. 1 of the A4 paper: the diagonal of a w x h box.
 inline double box_diagonal(double w, double h) {
   return std::sqrt(w * w + h * h);

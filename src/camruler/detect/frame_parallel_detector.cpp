@@ -60,8 +60,5 @@ int FrameParallelDetector::workers() const {
 const std::vector<std::string>& FrameParallelDetector::class_names() const {
   return workers_.front()->detector->class_names();
 }
-const YoloDetector& FrameParallelDetector::first() const {
-  return *workers_.front()->detector;
-}
 
 }  // namespace camruler::detect

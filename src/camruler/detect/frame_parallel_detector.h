@@ -37,7 +37,6 @@ class FrameParallelDetector {
 
   int workers() const;
   const std::vector<std::string>& class_names() const;
-  const YoloDetector& first() const;  // for the model's info and input size
 
  private:
   struct Worker;

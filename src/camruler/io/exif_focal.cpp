@@ -31,7 +31,12 @@ double focal_px_from_35mm(double focal_35mm, cv::Size image_size) {
          diagonal_35mm;
 }
 
-std::optional<ExifFocal> exif_focal_from_bytes(const std::vector<uint8_t>& bytes,
+std::string exif_focal_note(const ExifFocal& focal) {
+  return "focal length from EXIF: " + std::to_string(int(focal.focal_35mm)) + " mm equivalent, " +
+         std::to_string(int(focal.focal_px)) + " px";
+}
+
+std::optional<ExifFocal> exif_focal_from_bytes(std::span<const uint8_t> bytes,
                                                cv::Size image_size) {
   if (bytes.size() < 4 || bytes.size() > 0xFFFFFFFFu) return std::nullopt;
   return focal_of(ExifPtr(exif_data_new_from_data(bytes.data(), unsigned(bytes.size()))),

@@ -10,8 +10,8 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
-#include <vector>
 
 namespace camruler::io {
 
@@ -21,9 +21,12 @@ struct ExifFocal {
 };
 
 // nullopt when the file or bytes carry no EXIF focal length (PNG, screenshots, stripped photos).
-std::optional<ExifFocal> exif_focal_from_bytes(const std::vector<uint8_t>& bytes,
-                                               cv::Size image_size);
+std::optional<ExifFocal> exif_focal_from_bytes(std::span<const uint8_t> bytes, cv::Size image_size);
 std::optional<ExifFocal> exif_focal_from_file(const std::string& path, cv::Size image_size);
+
+// The report note that says where the focal length came from: "focal length from EXIF: 26 mm
+// equivalent, 3005 px".
+std::string exif_focal_note(const ExifFocal& focal);
 
 // f_px from a 35 mm-equivalent focal length and an image size (the formula above).
 double focal_px_from_35mm(double focal_35mm, cv::Size image_size);

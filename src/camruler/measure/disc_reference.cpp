@@ -1,5 +1,8 @@
 #include "camruler/measure/disc_reference.h"
 
+#include "camruler/core/shape_metrics.h"
+#include "camruler/measure/subpixel_outline.h"
+
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -108,63 +111,6 @@ std::vector<std::vector<cv::Point>> coarse_blobs(const cv::Mat& small_bgr, cv::M
   return kept;
 }
 
-float sample(const cv::Mat& f32, double x, double y) {
-  const int x0 = std::clamp(int(std::floor(x)), 0, f32.cols - 2),
-            y0 = std::clamp(int(std::floor(y)), 0, f32.rows - 2);
-  const double fx = std::clamp(x - x0, 0.0, 1.0), fy = std::clamp(y - y0, 0.0, 1.0);
-  const float* r0 = f32.ptr<float>(y0);
-  const float* r1 = f32.ptr<float>(y0 + 1);
-  return float((1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x0 + 1]) +
-               fy * ((1 - fx) * r1[x0] + fx * r1[x0 + 1]));
-}
-
-// Sub-pixel outline of the largest blob of `level > 0.5`: each boundary pixel moves along its
-// outward normal to the interpolated 0.5 crossing, then a short moving average removes the
-// scatter of the crossings.
-std::vector<cv::Point2d> subpixel_outline(const cv::Mat& mask, const cv::Mat& level) {
-  std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-  if (contours.empty() || level.cols < 2 || level.rows < 2) return {};
-  const auto& c = *std::max_element(
-      contours.begin(), contours.end(),
-      [](const auto& a, const auto& b) { return cv::contourArea(a) < cv::contourArea(b); });
-  const int n = int(c.size());
-  if (n < 8) return {};
-  const double orientation = cv::contourArea(c, true) > 0 ? 1.0 : -1.0;
-  std::vector<cv::Point2d> out;
-  out.reserve(n);
-  for (int i = 0; i < n; ++i) {
-    const cv::Point2d prev(c[(i - 3 + n) % n]), next(c[(i + 3) % n]), p(c[i]);
-    const cv::Point2d t = next - prev;
-    const double len = std::hypot(t.x, t.y);
-    if (len == 0) {
-      out.push_back(p);
-      continue;
-    }
-    const cv::Point2d normal = orientation * cv::Point2d(t.y, -t.x) / len;
-    double s_cross = 0.5, s_prev = -1.0;
-    float v_prev = sample(level, p.x + s_prev * normal.x, p.y + s_prev * normal.y);
-    for (double s = -0.75; s <= 1.75; s += 0.25) {
-      const float v = sample(level, p.x + s * normal.x, p.y + s * normal.y);
-      if (v_prev >= 0.5f && v < 0.5f) {
-        s_cross = s_prev + (v_prev - 0.5) / std::max(1e-6f, v_prev - v) * (s - s_prev);
-        break;
-      }
-      s_prev = s;
-      v_prev = v;
-    }
-    out.push_back(p + s_cross * normal);
-  }
-  std::vector<cv::Point2d> smooth(out.size());
-  const int half = n >= 20 ? 2 : 0;
-  for (int i = 0; i < n; ++i) {
-    cv::Point2d sum(0, 0);
-    for (int k = -half; k <= half; ++k) sum += out[(i + k + n) % n];
-    smooth[i] = sum / double(2 * half + 1);
-  }
-  return smooth;
-}
-
 struct Blob {
   std::vector<cv::Point2d> outline_px;  // full-resolution image px
   RoundnessScore roundness;
@@ -219,7 +165,7 @@ std::optional<Blob> refine_blob(const cv::Mat& bgr, const cv::Mat& full_mask,
   }
   cv::Mat fine = (level > 0.5f) & near;
   Blob blob;
-  blob.outline_px = subpixel_outline(fine, level);
+  blob.outline_px = subpixel_outline(fine, level, 0.5, 8);
   if (blob.outline_px.size() < 8) return std::nullopt;
   for (auto& p : blob.outline_px) p += cv::Point2d(roi.tl());
   const cv::Rect2d b =
@@ -231,16 +177,6 @@ std::optional<Blob> refine_blob(const cv::Mat& bgr, const cv::Mat& full_mask,
   blob.ellipse = cv::fitEllipse(pf);
   blob.edge_contrast = std::sqrt(double(dd));
   return blob;
-}
-
-double polygon_area(const std::vector<cv::Point2d>& p) {
-  double a = 0;
-  for (size_t i = 0; i < p.size(); ++i) {
-    const auto& u = p[i];
-    const auto& v = p[(i + 1) % p.size()];
-    a += u.x * v.y - v.x * u.y;
-  }
-  return std::abs(a) / 2;
 }
 
 }  // namespace

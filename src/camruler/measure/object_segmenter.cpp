@@ -1,6 +1,7 @@
 #include "camruler/measure/object_segmenter.h"
 
 #include "camruler/measure/paper_illumination.h"
+#include "camruler/measure/subpixel_outline.h"
 
 #include <opencv2/imgproc.hpp>
 
@@ -28,68 +29,6 @@ cv::Mat warp(const cv::Mat& bgr, const PlaneHomography& sheet_from_image, const 
   cv::warpPerspective(bgr, out, cv::Mat(grid_from_image), grid.size, cv::INTER_LINEAR,
                       cv::BORDER_CONSTANT, cv::Scalar(0, 0, 0));
   return out;
-}
-
-float sample(const cv::Mat& f32, double x, double y) {
-  const int x0 = std::clamp(int(std::floor(x)), 0, f32.cols - 2),
-            y0 = std::clamp(int(std::floor(y)), 0, f32.rows - 2);
-  const double fx = std::clamp(x - x0, 0.0, 1.0), fy = std::clamp(y - y0, 0.0, 1.0);
-  const float* r0 = f32.ptr<float>(y0);
-  const float* r1 = f32.ptr<float>(y0 + 1);
-  return float((1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x0 + 1]) +
-               fy * ((1 - fx) * r1[x0] + fx * r1[x0 + 1]));
-}
-
-// The outline of a mask's largest blob at sub-pixel precision: each boundary point is moved
-// along its outward normal to where the interpolated "unlike paper" level crosses the
-// threshold, so the outline does not snap to the pixel grid.
-std::vector<cv::Point2d> outline_of(const cv::Mat& mask, const cv::Mat& diff, double threshold) {
-  std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-  if (contours.empty()) return {};
-  const auto& c = *std::max_element(
-      contours.begin(), contours.end(),
-      [](const auto& a, const auto& b) { return cv::contourArea(a) < cv::contourArea(b); });
-  const int n = int(c.size());
-  std::vector<cv::Point2d> out;
-  if (n < 3 || diff.cols < 2 || diff.rows < 2) return out;
-  const double orientation = cv::contourArea(c, true) > 0 ? 1.0 : -1.0;
-  out.reserve(n);
-  for (int i = 0; i < n; ++i) {
-    const cv::Point2d prev(c[(i - 3 + n) % n]), next(c[(i + 3) % n]), p(c[i]);
-    const cv::Point2d t = next - prev;
-    const double len = std::hypot(t.x, t.y);
-    if (len == 0) {
-      out.push_back(p);
-      continue;
-    }
-    const cv::Point2d normal = orientation * cv::Point2d(t.y, -t.x) / len;  // outwards
-    // Walk outwards from inside until the level drops below the threshold.
-    double s_cross = 0.5;
-    double s_prev = -1.0;
-    float v_prev = sample(diff, p.x + s_prev * normal.x, p.y + s_prev * normal.y);
-    for (double s = -0.75; s <= 1.75; s += 0.25) {
-      const float v = sample(diff, p.x + s * normal.x, p.y + s * normal.y);
-      if (v_prev >= threshold && v < threshold) {
-        s_cross = s_prev + (v_prev - threshold) / std::max(1e-6f, v_prev - v) * (s - s_prev);
-        break;
-      }
-      s_prev = s;
-      v_prev = v;
-    }
-    out.push_back(p + s_cross * normal);
-  }
-  // The crossings scatter by a tenth of a pixel or so (staircase normals, interpolation); the
-  // bounding rectangle of a scattered outline is biased outwards by the scatter's extremes, so
-  // average over a short window first.
-  std::vector<cv::Point2d> smooth(out.size());
-  const int half = n >= 20 ? 2 : 0;
-  for (int i = 0; i < n; ++i) {
-    cv::Point2d sum(0, 0);
-    for (int k = -half; k <= half; ++k) sum += out[(i + k + n) % n];
-    smooth[i] = sum / double(2 * half + 1);
-  }
-  return smooth;
 }
 
 }  // namespace
@@ -289,7 +228,7 @@ std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,
                     cv::FILLED);
       fine_mask = (fine_mask & sheet_fine) | (region & ~sheet_fine);
     }
-    std::vector<cv::Point2d> outline = outline_of(fine_mask, fine_diff, threshold);
+    std::vector<cv::Point2d> outline = subpixel_outline(fine_mask, fine_diff, threshold, 3);
     if (outline.size() < 3) continue;
     object.outline_in_sheet.reserve(outline.size());
     for (const auto& p : outline) object.outline_in_sheet.push_back(fine.to_sheet(p));

@@ -163,13 +163,12 @@ UploadHandler make_measure_handler(MeasureServiceOptions options) {
     std::optional<io::ExifFocal> exif;
     if (request.options.object_height_mm && !request.options.focal_px) {
       exif = io::exif_focal_from_bytes(
-          std::vector<uint8_t>(upload.bytes.begin(), upload.bytes.end()), image.size());
+          {reinterpret_cast<const uint8_t*>(upload.bytes.data()), upload.bytes.size()},
+          image.size());
       if (exif) request.options.focal_px = exif->focal_px;
     }
     measure::MeasureReport report = measure::measure_image(image, request.options);
-    if (exif)
-      report.notes.push_back("focal length from EXIF: " + std::to_string(int(exif->focal_35mm)) +
-                             " mm equivalent, " + std::to_string(int(exif->focal_px)) + " px");
+    if (exif) report.notes.push_back(io::exif_focal_note(*exif));
     ApiReply reply{200, io::measure_report_to_json(report, request.unit, upload.name)};
     if (!report.ok()) {
       reply.status = report.failure == measure::MeasureFailure::kInvalidOptions ? 400 : 422;

@@ -2,6 +2,8 @@
 // fixed order, so a seed reproduces the scene on any machine.
 #include "camruler/synth/scene.h"
 
+#include "camruler/core/shape_metrics.h"
+
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -200,16 +202,6 @@ bool inside_margin(const Poly& p, const Region& r, double margin) {
   return true;
 }
 
-double polygon_area_px(const std::vector<cv::Point2d>& p) {
-  double a = 0;
-  for (size_t i = 0; i < p.size(); ++i) {
-    const auto& u = p[i];
-    const auto& v = p[(i + 1) % p.size()];
-    a += u.x * v.y - v.x * u.y;
-  }
-  return std::abs(a) / 2;
-}
-
 }  // namespace
 
 SceneSpec random_scene(const RandomSceneOptions& options, uint64_t seed) {
@@ -372,7 +364,7 @@ SceneSpec random_scene(const RandomSceneOptions& options, uint64_t seed) {
                       {region.x1, region.y0},
                       {region.x1, region.y1},
                       {region.x0, region.y1}};
-  const double frame_area = polygon_area_px(frame_in_sheet);
+  const double frame_area = polygon_area(frame_in_sheet);
   const double frame_size = std::sqrt(frame_area);
   const cv::Point2d frame_center = (frame_in_sheet[0] + frame_in_sheet[2]) * 0.5;
   PinholeCamera cam;
@@ -412,7 +404,7 @@ SceneSpec random_scene(const RandomSceneOptions& options, uint64_t seed) {
         if (const auto p = cam.project({w.x, w.y, 0})) img.push_back(*p);
       }
       if (img.size() < 4) break;
-      const double cov = polygon_area_px(img) / (double(width) * height);
+      const double cov = polygon_area(img) / (double(width) * height);
       if (std::abs(cov / coverage - 1) < 0.02) break;
       dist *= std::sqrt(cov / coverage);
     }
@@ -429,7 +421,7 @@ SceneSpec random_scene(const RandomSceneOptions& options, uint64_t seed) {
       img.push_back(*p);
     }
     if (!inside) continue;
-    const double cov = polygon_area_px(img) / (double(width) * height);
+    const double cov = polygon_area(img) / (double(width) * height);
     framed = cov >= 0.2 && cov <= 0.65;
   }
   if (!framed) {
