@@ -1,5 +1,7 @@
 // The camruler program's detect commands, end to end (skipped when the program or ../shared is
 // absent): output, JSON, and the documented exit codes for user mistakes.
+#include "cli_run.h"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -9,24 +11,12 @@
 
 namespace {
 
+using camruler::detect::CliRun;
+using camruler::detect::run_camruler;
+
 namespace fs = std::filesystem;
 const std::string kShared = CAMRULER_SHARED_DIR;
 const std::string kModel = kShared + "/models/yolov8n-coco-opset17.onnx";
-
-struct CliRun {
-  int code = -1;
-  std::string output;  // stdout and stderr
-};
-
-CliRun run_camruler(const std::string& args) {
-  CliRun r;
-  FILE* pipe = popen((std::string(CAMRULER_BINARY) + " " + args + " 2>&1").c_str(), "r");
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe)) r.output += buffer;
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
 
 class CliDetect : public ::testing::Test {
  protected:

@@ -4,6 +4,7 @@
 #include "camruler/detect/yolo_graph.h"
 #include "camruler/detect/yolo_segmenter.h"
 #include "camruler/synth/workplane_scene.h"
+#include "cli_run.h"
 #include "onnx_builder.h"
 
 #include <gtest/gtest.h>
@@ -251,21 +252,6 @@ TEST(YoloSegmenter, RefusesBadFilesAndOptions) {
   o.iou_threshold = -1;
   EXPECT_FALSE(YoloSegmenter::create(o, &error));
   EXPECT_NE(error.find("between 0 and 1"), std::string::npos) << error;
-}
-
-struct CliRun {
-  int code = -1;
-  std::string output;  // stdout and stderr
-};
-
-CliRun run_camruler(const std::string& args) {
-  CliRun r;
-  FILE* pipe = popen((std::string(CAMRULER_BINARY) + " " + args + " 2>&1").c_str(), "r");
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe)) r.output += buffer;
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
 }
 
 void write_bytes(const std::filesystem::path& path, const std::vector<uint8_t>& bytes) {
