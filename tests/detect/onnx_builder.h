@@ -95,6 +95,35 @@ struct FakeYoloSpec {
   bool with_metadata = true;
 };
 
+// The decode Ultralytics' Detect head ends with: the per-scale [1, 4 * reg_max + nc, -1] tensors
+// joined, split into DFL bins and class logits (Split sizes as an attribute before opset 13, an
+// input from 13), the bins' mean as distances, times the anchors' strides (the Mul that OpenCV
+// 4.6 cannot broadcast), then [boxes, sigmoid(logits)] as `out_name`.
+inline void add_detect_decode(OnnxBuilder& b, const std::vector<std::string>& flat, int64_t anchors,
+                              int opset, int reg_max, int classes, const std::string& out_name) {
+  auto* joined = b.node("Concat", {flat[0], flat[1], flat[2]}, {"joined"});
+  OnnxBuilder::attr(joined, "axis", 2);
+  onnx::NodeProto* split = nullptr;
+  if (opset >= 13) {
+    b.ints("split_sizes", {4 * reg_max, classes});
+    split = b.node("Split", {"joined", "split_sizes"}, {"dfl", "logits"});
+  } else {
+    split = b.node("Split", {"joined"}, {"dfl", "logits"});
+    OnnxBuilder::attr(split, "split", std::vector<int64_t>{4 * reg_max, classes});
+  }
+  OnnxBuilder::attr(split, "axis", 1);
+  b.ints("bins_shape", {1, 4, reg_max, anchors});
+  b.node("Reshape", {"dfl", "bins_shape"}, {"bins"});
+  auto* mean = b.node("ReduceMean", {"bins"}, {"dist"});
+  OnnxBuilder::attr(mean, "axes", std::vector<int64_t>{2});
+  OnnxBuilder::attr(mean, "keepdims", 0);
+  b.floats("anchor_strides", {1, anchors}, std::vector<float>(std::size_t(anchors), 8.0f));
+  b.node("Mul", {"dist", "anchor_strides"}, {"boxes"});
+  b.node("Sigmoid", {"logits"}, {"scores"});
+  auto* decoded = b.node("Concat", {"boxes", "scores"}, {out_name});
+  OnnxBuilder::attr(decoded, "axis", 1);
+}
+
 // A model shaped like an Ultralytics YOLOv8 detect export with nc = 2 and reg_max = 2: three
 // levels (strides 8, 16, 32), each a box Conv and a class Conv joined by Concat(axis 1), flattened
 // by Reshape and joined by Concat(axis 2), then a decode baked for the export size (a fixed Reshape
@@ -139,27 +168,7 @@ inline std::vector<uint8_t> fake_yolo_detect(const FakeYoloSpec& spec) {
     flat.push_back("flat" + L);
     anchors += int64_t(spec.size / s) * (spec.size / s);
   }
-  auto* joined = b.node("Concat", {flat[0], flat[1], flat[2]}, {"joined"});
-  OnnxBuilder::attr(joined, "axis", 2);
-  onnx::NodeProto* split = nullptr;
-  if (spec.opset >= 13) {
-    b.ints("split_sizes", {4 * kRegMax, kClasses});
-    split = b.node("Split", {"joined", "split_sizes"}, {"dfl", "logits"});
-  } else {
-    split = b.node("Split", {"joined"}, {"dfl", "logits"});
-    OnnxBuilder::attr(split, "split", std::vector<int64_t>{4 * kRegMax, kClasses});
-  }
-  OnnxBuilder::attr(split, "axis", 1);
-  b.ints("bins_shape", {1, 4, kRegMax, anchors});
-  b.node("Reshape", {"dfl", "bins_shape"}, {"bins"});
-  auto* mean = b.node("ReduceMean", {"bins"}, {"dist"});
-  OnnxBuilder::attr(mean, "axes", std::vector<int64_t>{2});
-  OnnxBuilder::attr(mean, "keepdims", 0);
-  b.floats("anchor_strides", {1, anchors}, std::vector<float>(std::size_t(anchors), 8.0f));
-  b.node("Mul", {"dist", "anchor_strides"}, {"boxes"});
-  b.node("Sigmoid", {"logits"}, {"scores"});
-  auto* out = b.node("Concat", {"boxes", "scores"}, {"output0"});
-  OnnxBuilder::attr(out, "axis", 1);
+  add_detect_decode(b, flat, anchors, spec.opset, kRegMax, kClasses, "output0");
   b.output("output0", {1, 4 + kClasses, anchors});
   return b.bytes();
 }
@@ -296,27 +305,7 @@ inline std::vector<uint8_t> fake_yolo_segment(const FakeYoloSegmentSpec& spec) {
     flat.push_back("flat" + L);
     anchors += int64_t(spec.size / s) * (spec.size / s);
   }
-  auto* joined = b.node("Concat", {flat[0], flat[1], flat[2]}, {"joined"});
-  OnnxBuilder::attr(joined, "axis", 2);
-  onnx::NodeProto* split = nullptr;
-  if (spec.opset >= 13) {
-    b.ints("split_sizes", {4 * kRegMax, kClasses});
-    split = b.node("Split", {"joined", "split_sizes"}, {"dfl", "logits"});
-  } else {
-    split = b.node("Split", {"joined"}, {"dfl", "logits"});
-    OnnxBuilder::attr(split, "split", std::vector<int64_t>{4 * kRegMax, kClasses});
-  }
-  OnnxBuilder::attr(split, "axis", 1);
-  b.ints("bins_shape", {1, 4, kRegMax, anchors});
-  b.node("Reshape", {"dfl", "bins_shape"}, {"bins"});
-  auto* mean = b.node("ReduceMean", {"bins"}, {"dist"});
-  OnnxBuilder::attr(mean, "axes", std::vector<int64_t>{2});
-  OnnxBuilder::attr(mean, "keepdims", 0);
-  b.floats("anchor_strides", {1, anchors}, std::vector<float>(std::size_t(anchors), 8.0f));
-  b.node("Mul", {"dist", "anchor_strides"}, {"boxes"});
-  b.node("Sigmoid", {"logits"}, {"scores"});
-  auto* det = b.node("Concat", {"boxes", "scores"}, {"decoded"});
-  OnnxBuilder::attr(det, "axis", 1);
+  add_detect_decode(b, flat, anchors, spec.opset, kRegMax, kClasses, "decoded");
   auto* out = b.node("Concat", {"decoded", "/model.22/Concat_output_0"}, {"output0"});
   OnnxBuilder::attr(out, "axis", 1);
   b.output("output0", {1, 4 + kClasses + kMasks, anchors});
