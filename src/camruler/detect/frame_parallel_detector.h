@@ -1,8 +1,8 @@
 // Detection on several frames at once, one frame per core: N detectors, each running its network
 // single-threaded on its own thread; results come back through futures, which the caller waits
-// for in frame order. On a 2-core machine a YOLOv8n forward pass at 480x384 takes ~72 ms on one
-// core and ~57 ms on two (OpenCV's layers scale poorly), so two frames in flight give about
-// 1.6x the frames per second of one two-threaded detector, for one frame more latency.
+// for in frame order. OpenCV's layers scale poorly over cores (on the 2-core development machine a
+// YOLOv8n forward pass at 480 took 93 ms on one thread and 75 ms on two), so one single-threaded
+// network per core gives more frames per second, for one frame more latency.
 //
 //   auto pool = FrameParallelDetector::create(yolo_options, 2, &error);
 //   auto pending = pool->submit(frame_n);      // returns at once
