@@ -117,28 +117,55 @@ TEST(PatchMatching, AnObjectCutOffByTheLeftEdgeIsMeasuredOnWhatShowsInTheRightIm
   EXPECT_FALSE(match_in_right(left, right, cv::Rect2d(0, 200, 150, 90)).matched);
 }
 
-TEST(PatchMatching, ASlantedSurfaceIsMeasuredAtItsMedianDisparity) {
-  // A vertical plane seen at an angle: d = a u + c, here from 20 px at u = 200 to 60 at u = 440.
-  const double a = 40.0 / 240, c = 20 - a * 200;
-  const cv::Mat left = texture({640, 480}, 35);
-  cv::Mat map_x(left.size(), CV_32F), map_y(left.size(), CV_32F);
-  for (int y = 0; y < left.rows; ++y)
-    for (int x = 0; x < left.cols; ++x) {
-      // right(x') = left(x) with x' = x - (a x + c)
-      map_x.at<float>(y, x) = float((x + c) / (1 - a));
-      map_y.at<float>(y, x) = float(y);
+// A vertical plane of constant height seen at an angle, over a background at disparity 5: its
+// disparity is d = a u + c, from 20 px at u = 200 to 60 at u = 440, and like any object of
+// constant height its image height is proportional to d (rows cy - d/1.5 to cy + d, so 100 px
+// at the near end, which spans the box, and 33 at the far end).
+struct SlantedObject {
+  cv::Mat left, right;
+  double a = 40.0 / 240, c = 20 - 40.0 / 240 * 200;
+  double cy = 190;
+  cv::Rect2d box{200, 150, 240, 100};
+  bool covers(double u, double v) const {
+    const double d = a * u + c;
+    return u >= box.x && u < box.x + box.width && v >= cy - d / 1.5 && v < cy + d;
+  }
+};
+
+SlantedObject slanted_object() {
+  SlantedObject s;
+  const cv::Mat object = texture({640, 480}, 35), background = texture({640, 480}, 36);
+  s.left = background.clone();
+  s.right = shifted(background, 5);
+  for (int y = 0; y < s.left.rows; ++y)
+    for (int x = 0; x < s.left.cols; ++x) {
+      if (s.covers(x, y)) s.left.at<uchar>(y, x) = object.at<uchar>(y, x);
+      // right(x') shows left's column x with x' = x - (a x + c).
+      const double u = (x + s.c) / (1 - s.a);
+      if (s.covers(u, y)) {
+        cv::Mat px;
+        cv::getRectSubPix(object, {1, 1}, cv::Point2f(float(u), float(y)), px);
+        s.right.at<uchar>(y, x) = px.at<uchar>(0, 0);
+      }
     }
-  cv::Mat right;
-  cv::remap(left, right, map_x, map_y, cv::INTER_CUBIC, cv::BORDER_REFLECT);
-  const cv::Rect2d box(200, 150, 240, 160);
-  const StereoMatch m = match_in_right(left, right, box, patches());
+  return s;
+}
+
+TEST(PatchMatching, ASlantedObjectIsMeasuredAtTheMedianDisparityOfItsPixels) {
+  const SlantedObject s = slanted_object();
+  // The median of d over the object's pixels: each column counts with its height, so with
+  // t = u - 200 it solves 20 t + t^2 / 12 = half of the 240 columns' 40 px mean, 4800.
+  const double t = (-240 + std::sqrt(240.0 * 240 + 4 * 12 * 4800.0)) / 2;
+  const double truth = 20 + t / 6;  // 44.7 px; the box's centre column has 40
+  const StereoMatch m = match_in_right(s.left, s.right, s.box, patches());
   ASSERT_TRUE(m.matched) << m.reason;
-  EXPECT_NEAR(m.disparity_px, a * (box.x + box.width / 2) + c, 0.5);  // 40 at the centre
+  EXPECT_NEAR(m.disparity_px, truth, 0.5);
+  // Without the slanted fit the mode's cluster takes one stretch of the surface.
   MatchOptions flat = patches();
   flat.slanted_surfaces = false;
-  const StereoMatch cluster = match_in_right(left, right, box, flat);
+  const StereoMatch cluster = match_in_right(s.left, s.right, s.box, flat);
   ASSERT_TRUE(cluster.matched);
-  EXPECT_GT(std::abs(cluster.disparity_px - 40), 2.0) << cluster.disparity_px;
+  EXPECT_GT(std::abs(cluster.disparity_px - truth), 2.0) << cluster.disparity_px;
 }
 
 TEST(VisibleSurface, RayEntryDepthIsExactForAnAxisAlignedBox) {

@@ -210,6 +210,26 @@ double cluster_tolerance(double d) {
   return std::max(0.5, 0.04 * std::abs(d));
 }
 
+// The median disparity over the pixels a slanted object covers, from the fitted disparity at
+// sample points spread evenly over its box. An object of constant height (a vehicle's side)
+// looks taller where it is nearer: its image height at a column is proportional to the
+// disparity there, and its nearest column spans the whole box. So each sample counts with
+// weight d / d_max; an even median would take the box's far end, where the object covers only
+// a strip of the box, as fully covered, and lean far.
+double median_over_slanted_object(std::vector<double> fitted) {
+  std::sort(fitted.begin(), fitted.end());
+  const double d_max = fitted.back();
+  if (!(d_max > 0)) return d_max;
+  double total = 0;
+  for (double d : fitted) total += std::clamp(d / d_max, 0.0, 1.0);
+  double sum = 0;
+  for (double d : fitted) {
+    sum += std::clamp(d / d_max, 0.0, 1.0);
+    if (sum >= total / 2) return d;
+  }
+  return d_max;
+}
+
 }  // namespace
 
 StereoMatch match_in_right(const cv::Mat& left_gray, const cv::Mat& right_gray,
@@ -424,8 +444,9 @@ StereoMatch match_in_right(const cv::Mat& left_gray, const cv::Mat& right_gray,
     // (the sides and backs of vehicles, seen by a rig with a level axis) depends on u alone:
     // d = a u + c. The ground in front of the object (d growing with v) then does not fit it.
     // When the line explains clearly more patches than the mode's cluster, the object's
-    // disparity is its median over the visible part of the box (the whole box's surface, also
-    // where it lies beyond the right image's edge).
+    // disparity is the line's median over the pixels the object covers in the visible part of
+    // the box (median_over_slanted_object; also where the box lies beyond the right image's
+    // edge).
     if (options.slanted_surfaces) {
       const auto plane = fit_slanted_disparity(centres, disparities, &cluster_tolerance);
       const int cluster = int(in_d.size());
@@ -436,16 +457,16 @@ StereoMatch match_in_right(const cv::Mat& left_gray, const cv::Mat& right_gray,
       if (plane && plane->inliers >= cluster + std::max(2, cluster / 4) &&
           spread >= options.slant_min_spread * disparity) {
         std::vector<double> fitted;
-        constexpr int kSamples = 16;
-        for (int j = 0; j < kSamples; ++j)
-          for (int i = 0; i < kSamples; ++i) {
-            const int x = int((i + 0.5) * templ.width / kSamples),
-                      y = int((j + 0.5) * templ.height / kSamples);
+        constexpr int kColumns = 64, kRows = 16;
+        for (int j = 0; j < kRows; ++j)
+          for (int i = 0; i < kColumns; ++i) {
+            const int x = int((i + 0.5) * templ.width / kColumns),
+                      y = int((j + 0.5) * templ.height / kRows);
             if (!visible_mask.at<uchar>(y, x)) continue;
             fitted.push_back(plane->a * (templ.x + x) + plane->c);
           }
         if (!fitted.empty()) {
-          disparity = median(fitted);
+          disparity = median_over_slanted_object(std::move(fitted));
           in_s.clear();
           in_r.clear();
           for (size_t a = 0; a < disparities.size(); ++a)

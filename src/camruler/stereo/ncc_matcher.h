@@ -40,7 +40,7 @@ struct MatchOptions {
   // it within 1 px (the left-right consistency check; rejects ambiguous small patches).
   bool left_right_check = true;
   // kPatches: fit d = a u + c (a vertical plane's disparity) when the patches' disparities
-  // spread like a slanted surface's, and report its median over the box (see ncc_matcher.cpp).
+  // spread like a slanted surface's, and report its median over the object (ncc_matcher.cpp).
   bool slanted_surfaces = true;
   double slant_min_spread = 0.6;  // |a| * box width over the cluster's disparity
   // kPatches: the disparity reported is this quantile of the patches in the mode's cluster.
