@@ -12,6 +12,8 @@
 // that shows around a car or a person (KITTI), a patch on the object is not.
 #pragma once
 
+#include "camruler/stereo/band_search.h"
+
 #include <opencv2/core.hpp>
 
 #include <limits>
@@ -80,8 +82,5 @@ StereoMatch match_in_right(const cv::Mat& left_gray, const cv::Mat& right_gray,
 StereoMatch match_in_right(const cv::Mat& left_gray, const cv::Mat& right_gray,
                            const cv::Rect2d& box_in_left, const MatchOptions& options,
                            const std::vector<cv::Rect2d>& hidden_in_left);
-
-// Sub-pixel offset of a peak from three samples around it (left, centre, right), in (-0.5, 0.5).
-double parabolic_peak_offset(double before, double at, double after);
 
 }  // namespace camruler::stereo
