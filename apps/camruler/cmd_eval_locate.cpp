@@ -32,6 +32,7 @@ struct EvalLocateArgs {
   int boxes_max = 3;
   bool no_intrinsics = false;
   bool shadows = false;
+  bool keep_shadows = false;
   int k = 0;
   std::string anchor = "half";
   std::string height = "edges";
@@ -103,6 +104,7 @@ int run_eval_locate(const EvalLocateArgs& a) {
   plane::LocateOptions locate_options;
   locate_options.k = a.k;
   locate_options.height_from_edges = a.height == "edges";
+  locate_options.finding.remove_shadows = !a.keep_shadows;
   locate_options.anchor = a.anchor == "top" ? plane::CorrectionAnchor::kTopFace
                                             : plane::CorrectionAnchor::kSilhouetteHalf;
 
@@ -252,6 +254,8 @@ RunFn setup_eval_locate(CLI::App& sub) {
   sub.add_flag("--no-intrinsics", args->no_intrinsics,
                "Do not give the true intrinsics: the pose is estimated from the board alone");
   sub.add_flag("--shadows", args->shadows, "Render cast shadows (harder; see docs/WORKPLANE.md)");
+  sub.add_flag("--keep-shadows", args->keep_shadows,
+               "Count cast shadows as part of the objects (locate without its shadow model)");
   sub.add_option(
       "--k", args->k,
       "Algorithm 2's candidate count (default 0: all of E_l; the paper: a neighbourhood)");

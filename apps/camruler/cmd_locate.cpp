@@ -39,6 +39,7 @@ struct LocateArgs {
   int k = 0;
   std::string anchor = "half";
   bool no_cuboid = false;
+  bool keep_shadows = false;
 };
 
 std::string opt(const std::optional<cv::Point2d>& p) {
@@ -162,6 +163,7 @@ int run_locate(const LocateArgs& a) {
   options.anchor = a.anchor == "top" ? plane::CorrectionAnchor::kTopFace
                                      : plane::CorrectionAnchor::kSilhouetteHalf;
   options.fit_cuboid = !a.no_cuboid;
+  options.finding.remove_shadows = !a.keep_shadows;
   std::vector<detect::Detection> detections;
   if (detector) detections = detector->detect(bgr);
   plane::ModelFacesReport faces;
@@ -237,6 +239,8 @@ RunFn setup_locate(CLI::App& sub) {
   sub.add_option("--anchor", args->anchor,
                  "half (silhouette centre + V_ul/2, default) or top (top face + V_ul)");
   sub.add_flag("--no-cuboid", args->no_cuboid, "Skip the cuboid fit");
+  sub.add_flag("--keep-shadows", args->keep_shadows,
+               "Count cast shadows on the board as part of the objects (no shadow model)");
   return [args] { return run_locate(*args); };
 }
 

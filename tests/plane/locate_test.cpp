@@ -42,6 +42,15 @@ cv::Point2d truth_in_plane(const Calibrated& c, const cv::Point2d& world) {
   return {q[0], q[1]};
 }
 
+// The reported object whose naive centre lies nearest to `want` (nullptr when none).
+const LocatedObject* nearest_object(const LocateReport& report, const cv::Point2d& want) {
+  const LocatedObject* best = nullptr;
+  for (const auto& o : report.objects)
+    if (!best || cv::norm(o.naive_center_mm - want) < cv::norm(best->naive_center_mm - want))
+      best = &o;
+  return best;
+}
+
 TEST(Locate, GeneratedBoxesAreLocatedBetterThanTheNaiveCentre) {
   double naive = 0, corrected = 0, pose = 0, cuboid = 0;
   int n = 0;
@@ -53,10 +62,8 @@ TEST(Locate, GeneratedBoxesAreLocatedBetterThanTheNaiveCentre) {
     ASSERT_EQ(report.objects.size(), c.scene.boxes.size());
     for (const auto& truth : c.scene.boxes) {
       const cv::Point2d want = truth_in_plane(c, truth.box.center_in_board);
-      const LocatedObject* best = nullptr;
-      for (const auto& o : report.objects)
-        if (!best || cv::norm(o.naive_center_mm - want) < cv::norm(best->naive_center_mm - want))
-          best = &o;
+      const LocatedObject* best = nearest_object(report, want);
+      ASSERT_TRUE(best);
       ASSERT_TRUE(best->corrected_center_mm && best->corrected_pose_center_mm && best->cuboid);
       naive += cv::norm(best->naive_center_mm - want);
       EXPECT_EQ(best->corrected_method, "pose-height");
@@ -242,6 +249,53 @@ TEST(Locate, WithoutWeakPixelsTheDarkSideIsLost) {
   for (const LocatedObject& o : report.objects)
     wrong = wrong || !o.cuboid || cv::norm(o.cuboid->center_in_plane - want) > 2.0;
   EXPECT_TRUE(wrong);
+}
+
+// Cast shadows (the light from above at a slant): the board in a box's shadow darkens by the
+// same factor on its dark and light squares, which the shadow model takes out of the object.
+struct ShadowErrors {
+  double cuboid_mm = 0, corrected_mm = 0;
+  int found = 0, truths = 0;
+};
+
+ShadowErrors shadow_scene_errors(bool remove_shadows) {
+  ShadowErrors e;
+  int n = 0;
+  for (uint64_t seed : {6u, 8u, 9u}) {
+    synth::RandomWorkplaneOptions o;
+    o.cast_shadows = true;
+    const Calibrated c = make(seed, true, o);
+    LocateOptions options;
+    options.finding.remove_shadows = remove_shadows;
+    const LocateReport report = locate_objects(c.cal, c.scene.bgr, options);
+    EXPECT_TRUE(report.ok()) << report.reason;
+    e.found += int(report.objects.size());
+    e.truths += int(c.scene.boxes.size());
+    for (const auto& truth : c.scene.boxes) {
+      const cv::Point2d want = truth_in_plane(c, truth.box.center_in_board);
+      const LocatedObject* best = nearest_object(report, want);
+      if (!best || !best->cuboid || !best->corrected_pose_center_mm) {
+        e.cuboid_mm += 100, e.corrected_mm += 100, ++n;  // a miss counts as a large error
+        continue;
+      }
+      e.cuboid_mm += cv::norm(best->cuboid->center_in_plane - want);
+      e.corrected_mm += cv::norm(*best->corrected_pose_center_mm - want);
+      ++n;
+    }
+  }
+  e.cuboid_mm /= n, e.corrected_mm /= n;
+  return e;
+}
+
+TEST(Locate, CastShadowsOnTheBoardAreNotPartOfTheObjects) {
+  const ShadowErrors with_model = shadow_scene_errors(true);
+  EXPECT_EQ(with_model.found, with_model.truths);
+  EXPECT_LT(with_model.cuboid_mm, 0.6);     // measured 0.29
+  EXPECT_LT(with_model.corrected_mm, 0.6);  // 0.12
+  // Without it the shadows are counted as the objects': both centres several mm off (8.0, 9.0).
+  const ShadowErrors without = shadow_scene_errors(false);
+  EXPECT_GT(without.cuboid_mm, 3.0);
+  EXPECT_GT(without.corrected_mm, 3.0);
 }
 
 }  // namespace

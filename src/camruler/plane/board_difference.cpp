@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace camruler::plane {
 namespace {
@@ -23,6 +24,23 @@ cv::Vec3d eval(const cv::Matx<double, 3, 6>& c, const cv::Point2d& p) {
 cv::Point2d apply(const cv::Matx33d& h, double x, double y) {
   const double w = h(2, 0) * x + h(2, 1) * y + h(2, 2);
   return {(h(0, 0) * x + h(0, 1) * y + h(0, 2)) / w, (h(1, 0) * x + h(1, 1) * y + h(1, 2)) / w};
+}
+
+constexpr float kNoGain = std::numeric_limits<float>::quiet_NaN();
+
+// A cast shadow takes away the direct light and leaves the ambient: the board keeps its colour
+// and only darkens, by the same factor on dark and light squares. The log of that factor when
+// `seen` is such a darkened square colour, NaN when it is not: too dark or not darker, or off
+// the square's colour. `expected`: what the square shows in full light.
+double shadow_log_gain(const cv::Vec3d& seen, const cv::Vec3d& expected) {
+  constexpr double kMinGain = 0.15, kMaxGain = 0.9;
+  const double ee = expected.dot(expected);
+  if (!(ee > 1)) return kNoGain;
+  const double gain = seen.dot(expected) / ee;
+  if (gain < kMinGain || gain > kMaxGain) return kNoGain;
+  // Colour off the darkened square's by more than noise or 12% of its own brightness.
+  if (cv::norm(seen - gain * expected) > std::max(8.0, 0.12 * std::sqrt(ee) * gain)) return kNoGain;
+  return std::log(gain);
 }
 
 double median(std::vector<double> v) {
@@ -198,7 +216,7 @@ std::optional<BoardAppearance> estimate_board_appearance(const PlaneCalibration&
 
 cv::Mat board_difference_map(const PlaneCalibration& cal, const BoardAppearance& model,
                              const cv::Mat& bgr, const cv::Rect& roi_in, double scale,
-                             double edge_band_px) {
+                             double edge_band_px, ShadowEvidence* shadow) {
   const cv::Rect roi = roi_in & cv::Rect(0, 0, bgr.cols, bgr.rows);
   if (roi.empty()) return {};
   cv::Mat src = bgr(roi);
@@ -206,11 +224,17 @@ cv::Mat board_difference_map(const PlaneCalibration& cal, const BoardAppearance&
   const double step = 1.0 / scale;  // full-resolution pixels per map pixel
   const double band_px = edge_band_px + 0.5 * step;
   cv::Mat out(src.size(), CV_32F);
+  if (shadow) {
+    shadow->log_gain.create(src.size(), CV_32F);
+    shadow->square.create(src.size(), CV_8U);
+  }
   const double s = cal.board.square_mm, wx = cal.board_size_mm.width, wy = cal.board_size_mm.height;
   const cv::Matx33d& h = cal.plane_from_image;
   cv::parallel_for_(cv::Range(0, src.rows), [&](const cv::Range& rows) {
     for (int v = rows.start; v < rows.end; ++v) {
       float* o = out.ptr<float>(v);
+      float* gain_out = shadow ? shadow->log_gain.ptr<float>(v) : nullptr;
+      uint8_t* square_out = shadow ? shadow->square.ptr<uint8_t>(v) : nullptr;
       const cv::Vec3b* in = src.ptr<cv::Vec3b>(v);
       const double py = roi.y + (v + 0.5) * step - 0.5;
       for (int u = 0; u < src.cols; ++u) {
@@ -218,6 +242,7 @@ cv::Mat board_difference_map(const PlaneCalibration& cal, const BoardAppearance&
         const cv::Point2d p = apply(h, px, py);
         if (p.x < 0 || p.y < 0 || p.x >= wx || p.y >= wy) {
           o[u] = -1;
+          if (shadow) gain_out[u] = kNoGain, square_out[u] = ShadowEvidence::kOutside;
           continue;
         }
         // Local size of a full-resolution pixel on the plane, the larger of its two sides.
@@ -230,15 +255,24 @@ cv::Mat board_difference_map(const PlaneCalibration& cal, const BoardAppearance&
         const cv::Vec3d span = light - dark;
         const double contrast = std::max(10.0, cv::norm(span));
         double distance;
-        if (edge_mm / mm_per_px < band_px) {
+        const bool in_band = edge_mm / mm_per_px < band_px;
+        const bool on_dark = (int(p.x / s) + int(p.y / s)) % 2 == model.dark_parity;
+        if (in_band) {
           // Any blend of the two square colours: distance to the segment dark..light.
           const double t = std::clamp((seen - dark).dot(span) / (contrast * contrast), 0.0, 1.0);
           distance = cv::norm(seen - (dark + t * span));
         } else {
-          const int parity = (int(p.x / s) + int(p.y / s)) % 2;
-          distance = cv::norm(seen - (parity == model.dark_parity ? dark : light));
+          distance = cv::norm(seen - (on_dark ? dark : light));
         }
         o[u] = float(distance / contrast);
+        if (shadow) {
+          square_out[u] = in_band   ? ShadowEvidence::kEdge
+                          : on_dark ? ShadowEvidence::kDark
+                                    : ShadowEvidence::kLight;
+          // Along square edges any blend of two nearly parallel colours (grey squares) is
+          // expected: no evidence there (grow_shadow bridges the band).
+          gain_out[u] = in_band ? kNoGain : float(shadow_log_gain(seen, on_dark ? dark : light));
+        }
       }
     }
   });
@@ -247,13 +281,144 @@ cv::Mat board_difference_map(const PlaneCalibration& cal, const BoardAppearance&
 
 namespace {
 
+// Next to an object a shadow's window also holds the object, and strips of shadow over one kind
+// of square fail the two-square test: the shadow is grown from the pixels that passed it into
+// the darkened-square pixels connected to them whose darkening is close to theirs (a shadow's
+// factor is the ambient share of the light, much the same all over it) and that have some
+// darkened square of either kind nearby (`near_both`). A grey object's face over the light
+// squares looks like them darkened, but its dark squares are not darkened, and its factor
+// differs from its shadow's.
+cv::Mat grow_shadow(const cv::Mat& log_gain, const cv::Mat& seeds, cv::Mat near_both, int band_px,
+                    int reach_px) {
+  constexpr double kMaxLogGainSpread = 0.2;
+  const cv::Mat darkened = log_gain == log_gain;  // false for NaN
+  // The squares' edge bands carry no evidence: connected across them.
+  const cv::Mat bridge =
+      cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * band_px + 1, 2 * band_px + 1});
+  cv::Mat bridged;
+  cv::dilate(darkened, bridged, bridge);
+  cv::Mat labels;
+  const int n = cv::connectedComponents(bridged, labels, 8, CV_32S);
+  std::vector<std::vector<float>> seed_gains(static_cast<size_t>(n));
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    const uint8_t* s = seeds.ptr<uint8_t>(y);
+    const float* g = log_gain.ptr<float>(y);
+    for (int x = 0; x < labels.cols; ++x)
+      if (s[x]) seed_gains[size_t(l[x])].push_back(g[x]);
+  }
+  std::vector<float> centre(size_t(n), kNoGain);
+  for (int k = 1; k < n; ++k) {
+    std::vector<float>& g = seed_gains[size_t(k)];
+    if (g.empty()) continue;
+    std::nth_element(g.begin(), g.begin() + long(g.size() / 2), g.end());
+    centre[size_t(k)] = g[g.size() / 2];
+  }
+  // Within reach_px of the seeds the other kind of square may be hidden (by the object that
+  // casts the shadow, or a neighbour): a close factor is enough there.
+  cv::Mat near_seeds;
+  cv::dilate(seeds, near_seeds,
+             cv::getStructuringElement(cv::MORPH_RECT, {2 * reach_px + 1, 2 * reach_px + 1}));
+  near_both |= near_seeds;
+  cv::Mat out = seeds.clone();
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    const uint8_t* both = near_both.ptr<uint8_t>(y);
+    const float* g = log_gain.ptr<float>(y);
+    uint8_t* o = out.ptr<uint8_t>(y);
+    for (int x = 0; x < labels.cols; ++x)
+      if (l[x] > 0 && both[x] && std::abs(g[x] - centre[size_t(l[x])]) < kMaxLogGainSpread)
+        o[x] = 255;
+  }
+  // The edge bands inside the shadow, which had no evidence of their own.
+  cv::morphologyEx(out, out, cv::MORPH_CLOSE, bridge);
+  return out;
+}
+
+}  // namespace
+
+cv::Mat cast_shadow_pixels(const ShadowEvidence& evidence, int window_px, int band_px) {
+  const cv::Size size = evidence.log_gain.size();
+  // Per cell of f x f pixels: (darkened dark-square pixels, sum of their log factors, the same
+  // for the light squares), summed over the window by one box filter. The window spans a square
+  // or more, so cells of about a sixteenth of it change the sums little and cost far less.
+  const int f = std::max(1, window_px / 16);
+  const cv::Size cells((size.width + f - 1) / f, (size.height + f - 1) / f);
+  cv::Mat stats(cells, CV_32FC4, cv::Scalar::all(0));
+  for (int y = 0; y < size.height; ++y) {
+    const float* g = evidence.log_gain.ptr<float>(y);
+    const uint8_t* q = evidence.square.ptr<uint8_t>(y);
+    cv::Vec4f* st = stats.ptr<cv::Vec4f>(y / f);
+    for (int x = 0; x < size.width; ++x) {
+      if (std::isnan(g[x])) continue;
+      cv::Vec4f& c = st[x / f];
+      if (q[x] == ShadowEvidence::kDark) c[0] += 1, c[1] += g[x];
+      if (q[x] == ShadowEvidence::kLight) c[2] += 1, c[3] += g[x];
+    }
+  }
+  const int window_cells = std::max(3, (window_px / f) | 1);
+  cv::boxFilter(stats, stats, -1, {window_cells, window_cells}, {-1, -1}, false,
+                cv::BORDER_CONSTANT);
+  // Both kinds of square darkened nearby, by factors within 35% of each other.
+  constexpr double kMaxLogGainStep = 0.3, kMaxOwnStep = 0.2;
+  const float window_area = float(window_cells * f) * float(window_cells * f);
+  const float min_count = 0.05f * window_area, some = 0.01f * window_area;
+  cv::Mat out(size, CV_8U, cv::Scalar(0)), near_both(size, CV_8U, cv::Scalar(0));
+  for (int y = 0; y < size.height; ++y) {
+    const float* g = evidence.log_gain.ptr<float>(y);
+    const uint8_t* q = evidence.square.ptr<uint8_t>(y);
+    const cv::Vec4f* st = stats.ptr<cv::Vec4f>(y / f);
+    uint8_t *o = out.ptr<uint8_t>(y), *both = near_both.ptr<uint8_t>(y);
+    for (int x = 0; x < size.width; ++x) {
+      if (std::isnan(g[x])) continue;
+      const cv::Vec4f& c = st[x / f];
+      const float nd = c[0], nl = c[2];
+      both[x] = nd >= some && nl >= some ? 255 : 0;
+      if (nd < min_count || nl < min_count) continue;
+      const double mean_dark = c[1] / nd, mean_light = c[3] / nl;
+      // ... and the pixel itself darkened like the other kind of square around it (a grey face
+      // beside a shadow shares the window's light squares, not its dark ones' factor).
+      const bool on_dark = q[x] == ShadowEvidence::kDark;
+      if (std::abs(mean_dark - mean_light) < kMaxLogGainStep &&
+          std::abs(g[x] - (on_dark ? mean_light : mean_dark)) < kMaxOwnStep)
+        o[x] = 255;
+    }
+  }
+  return grow_shadow(evidence.log_gain, out, near_both, band_px, window_px * 3 / 10);
+}
+
+namespace {
+
+// The difference map with the board's cast shadows taken out (their difference set to 0) when
+// options.remove_shadows; square_px: a square's side in map pixels.
+cv::Mat difference_without_shadows(const PlaneCalibration& cal, const BoardAppearance& model,
+                                   const cv::Mat& bgr, const cv::Rect& roi, double scale,
+                                   const BoardDifferenceOptions& options) {
+  if (!options.remove_shadows)
+    return board_difference_map(cal, model, bgr, roi, scale, options.edge_band_px);
+  ShadowEvidence evidence;
+  cv::Mat diff = board_difference_map(cal, model, bgr, roi, scale, options.edge_band_px, &evidence);
+  const cv::Mat darkened = evidence.log_gain == evidence.log_gain;
+  // Only where darkened squares would count as objects is the shadow test worth its time.
+  const cv::Mat strong_darkened = darkened & (diff > options.threshold);
+  if (cv::countNonZero(strong_darkened) > std::max(20.0, 1e-3 * double(diff.total()))) {
+    const double square_px = cal.board.square_mm / cal.mm_per_px * scale;
+    const int band_px = int(std::ceil(options.edge_band_px * scale + 0.5)) + 1;
+    diff.setTo(0, cast_shadow_pixels(evidence, int(std::lround(1.2 * square_px)), band_px));
+  }
+  // A square only slightly darker than it should be, in its own colour, is a faint shadow or
+  // penumbra (or the board), not the weak part of an object: kept out of the hysteresis.
+  diff.setTo(0, darkened & (diff < options.threshold));
+  return diff;
+}
+
 FoundObject refine_object(const PlaneCalibration& cal, const BoardAppearance& model,
                           const cv::Mat& bgr, const cv::Rect& box,
                           const BoardDifferenceOptions& options) {
   FoundObject object;
   const cv::Rect roi = box & cv::Rect(0, 0, bgr.cols, bgr.rows);
   if (roi.empty()) return object;
-  const cv::Mat diff = board_difference_map(cal, model, bgr, roi, 1.0, options.edge_band_px);
+  const cv::Mat diff = difference_without_shadows(cal, model, bgr, roi, 1.0, options);
   cv::Mat mask = diff > options.threshold;
   const cv::Mat kernel3 = cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3});
   const cv::Mat kernel7 = cv::getStructuringElement(cv::MORPH_ELLIPSE, {7, 7});
@@ -319,7 +484,7 @@ BoardDifferenceReport find_objects_on_board(const PlaneCalibration& cal, const c
                model->dark_at({cal.board_size_mm.width / 2, cal.board_size_mm.height / 2}));
   const double scale =
       std::min(1.0, double(options.coarse_max_side_px) / std::max(bgr.cols, bgr.rows));
-  const cv::Mat coarse = board_difference_map(cal, *model, bgr, roi, scale, options.edge_band_px);
+  const cv::Mat coarse = difference_without_shadows(cal, *model, bgr, roi, scale, options);
   cv::Mat mask = coarse > options.threshold;
   cv::morphologyEx(mask, mask, cv::MORPH_OPEN,
                    cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3}));

@@ -11,6 +11,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,8 @@ struct BoardDifferenceOptions {
   int coarse_max_side_px =
       1100;                   // whole-board pass on a reduced copy; objects refined at full size
   double min_area_mm2 = 150;  // smaller differences are noise or dirt
+  // Cast shadows on the board (cast_shadow_pixels) are not objects.
+  bool remove_shadows = true;
   int max_objects = 64;
 };
 
@@ -58,11 +61,25 @@ struct BoardAppearance {
 std::optional<BoardAppearance> estimate_board_appearance(const PlaneCalibration& calibration,
                                                          const cv::Mat& bgr);
 
+// Per pixel of a difference map: whether it could be the board in a cast shadow.
+struct ShadowEvidence {
+  enum Square : uint8_t { kDark = 0, kLight = 1, kEdge = 2, kOutside = 3 };
+  cv::Mat log_gain;  // CV_32F: log of the darkening where a square shows darkened, else NaN
+  cv::Mat square;    // CV_8U Square: what the pixel should show
+};
+
 // Difference ratio per pixel (CV_32F) over `roi` (full-resolution pixels), sampled every
-// 1/scale pixels; pixels outside the squares area get -1.
+// 1/scale pixels; pixels outside the squares area get -1. With `shadow`, also the evidence
+// for cast shadows at the same pixels.
 cv::Mat board_difference_map(const PlaneCalibration& calibration, const BoardAppearance& model,
                              const cv::Mat& bgr, const cv::Rect& roi, double scale,
-                             double edge_band_px);
+                             double edge_band_px, ShadowEvidence* shadow = nullptr);
+
+// The pixels of a difference map that show the board in a cast shadow (CV_8U, 255): darkened by
+// about the same factor on the dark squares and on the light ones around them (within
+// window_px), which an object's own surface, hiding the squares, is not. band_px: half the
+// width of the squares' edge bands, which carry no evidence, in map pixels.
+cv::Mat cast_shadow_pixels(const ShadowEvidence& evidence, int window_px, int band_px);
 
 BoardDifferenceReport find_objects_on_board(const PlaneCalibration& calibration, const cv::Mat& bgr,
                                             const BoardDifferenceOptions& options);
