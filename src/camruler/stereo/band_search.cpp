@@ -13,11 +13,6 @@ double parabolic_peak_offset(double before, double at, double after) {
   return std::clamp(0.5 * (before - after) / denominator, -0.5, 0.5);
 }
 
-// Where templ correlates best in `image` with its top-left in [x_lo, x_hi] x [y_lo, y_hi] (all
-// inside the image): the correlation scores around that point at full resolution, plus where
-// they start. Templates larger than coarse_above px are first located on a level reduced 2x or
-// 4x over the whole range, then searched at full resolution only around the coarse peak.
-
 ScoreWindow search_scores(const cv::Mat& image, const cv::Mat& templ, int x_lo, int x_hi, int y_lo,
                           int y_hi, int coarse_above) {
   int sx_lo = x_lo, sx_hi = x_hi, sy_lo = y_lo, sy_hi = y_hi;
