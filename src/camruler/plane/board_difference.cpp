@@ -285,9 +285,9 @@ namespace {
 // of square fail the two-square test: the shadow is grown from the pixels that passed it into
 // the darkened-square pixels connected to them whose darkening is close to theirs (a shadow's
 // factor is the ambient share of the light, much the same all over it) and that have some
-// darkened square of either kind nearby (`near_both`). A grey object's face over the light
-// squares looks like them darkened, but its dark squares are not darkened, and its factor
-// differs from its shadow's.
+// darkened square of both kinds nearby (`near_both`) or a seed within reach_px. A grey object's
+// face over the light squares looks like them darkened, but its dark squares are not darkened,
+// and its factor differs from its shadow's.
 cv::Mat grow_shadow(const cv::Mat& log_gain, const cv::Mat& seeds, cv::Mat near_both, int band_px,
                     int reach_px) {
   constexpr double kMaxLogGainSpread = 0.2;
