@@ -99,6 +99,19 @@ struct FakeYoloSpec {
 // joined, split into DFL bins and class logits (Split sizes as an attribute before opset 13, an
 // input from 13), the bins' mean as distances, times the anchors' strides (the Mul that OpenCV
 // 4.6 cannot broadcast), then [boxes, sigmoid(logits)] as `out_name`.
+// The metadata an Ultralytics export carries (task, stride, square imgsz, class names), and its
+// square input "images".
+inline void add_export_header(OnnxBuilder& b, bool with_metadata, const std::string& task, int size,
+                              const std::string& names) {
+  if (with_metadata) {
+    b.metadata("task", task);
+    b.metadata("stride", "32");
+    b.metadata("imgsz", "[" + std::to_string(size) + ", " + std::to_string(size) + "]");
+    b.metadata("names", names);
+  }
+  b.input("images", {1, 3, size, size});
+}
+
 inline void add_detect_decode(OnnxBuilder& b, const std::vector<std::string>& flat, int64_t anchors,
                               int opset, int reg_max, int classes, const std::string& out_name) {
   auto* joined = b.node("Concat", {flat[0], flat[1], flat[2]}, {"joined"});
@@ -135,13 +148,7 @@ inline void add_detect_decode(OnnxBuilder& b, const std::vector<std::string>& fl
 inline std::vector<uint8_t> fake_yolo_detect(const FakeYoloSpec& spec) {
   constexpr int kRegMax = 2, kClasses = 2;
   OnnxBuilder b(spec.opset);
-  if (spec.with_metadata) {
-    b.metadata("task", spec.task);
-    b.metadata("stride", "32");
-    b.metadata("imgsz", "[" + std::to_string(spec.size) + ", " + std::to_string(spec.size) + "]");
-    b.metadata("names", "{0: 'sheet', 1: \"it's\"}");
-  }
-  b.input("images", {1, 3, spec.size, spec.size});
+  add_export_header(b, spec.with_metadata, spec.task, spec.size, "{0: 'sheet', 1: \"it's\"}");
   const int strides[] = {8, 16, 32};
   int64_t anchors = 0;
   std::vector<std::string> flat;
@@ -235,13 +242,7 @@ struct FakeYoloSegmentSpec {
 inline std::vector<uint8_t> fake_yolo_segment(const FakeYoloSegmentSpec& spec) {
   constexpr int kRegMax = 2, kClasses = 2, kMasks = 2;
   OnnxBuilder b(spec.opset);
-  if (spec.with_metadata) {
-    b.metadata("task", spec.task);
-    b.metadata("stride", "32");
-    b.metadata("imgsz", "[" + std::to_string(spec.size) + ", " + std::to_string(spec.size) + "]");
-    b.metadata("names", "{0: 'top', 1: 'side'}");
-  }
-  b.input("images", {1, 3, spec.size, spec.size});
+  add_export_header(b, spec.with_metadata, spec.task, spec.size, "{0: 'top', 1: 'side'}");
   const int strides[] = {8, 16, 32};
   for (int l = 0; l < 3; ++l) {
     const int s = strides[l];

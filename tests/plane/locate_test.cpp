@@ -18,9 +18,10 @@ struct Calibrated {
   PlaneCalibration cal;
 };
 
-Calibrated make(uint64_t seed, bool give_intrinsics, synth::RandomWorkplaneOptions o = {}) {
+// Renders the scene with and without its boxes and calibrates the plane on the empty one.
+Calibrated calibrated_scene(synth::WorkplaneSceneSpec spec, bool give_intrinsics) {
   Calibrated c;
-  c.spec = synth::random_workplane_scene(o, seed);
+  c.spec = std::move(spec);
   c.empty = synth::render_workplane(c.spec, false);
   c.scene = synth::render_workplane(c.spec, true);
   BoardCalibrationOptions options;
@@ -31,6 +32,10 @@ Calibrated make(uint64_t seed, bool give_intrinsics, synth::RandomWorkplaneOptio
   EXPECT_TRUE(report.calibration) << report.reason;
   if (report.calibration) c.cal = *report.calibration;
   return c;
+}
+
+Calibrated make(uint64_t seed, bool give_intrinsics, synth::RandomWorkplaneOptions o = {}) {
+  return calibrated_scene(synth::random_workplane_scene(o, seed), give_intrinsics);
 }
 
 cv::Point2d truth_in_plane(const Calibrated& c, const cv::Point2d& world) {
@@ -181,19 +186,9 @@ TEST(LocateJson, ReportHasSchemaAndCentres) {
 // squares differs from them by less than the plain threshold, so without the weak pixels the
 // object fell apart in two pieces (one of them spurious, the cuboid off by 25 mm).
 Calibrated dark_side_over_dark_squares() {
-  synth::RandomWorkplaneOptions o;
-  Calibrated c;
-  c.spec = synth::random_workplane_scene(o, 11);
-  c.spec.boxes.resize(1);  // the purple box, 56 x 52 x 60 mm
-  c.empty = synth::render_workplane(c.spec, false);
-  c.scene = synth::render_workplane(c.spec, true);
-  BoardCalibrationOptions options;
-  options.intrinsics = CameraIntrinsics{c.empty.intrinsics, {}, c.empty.bgr.size()};
-  const BoardSpec board{c.spec.board_squares_x - 1, c.spec.board_squares_y - 1, c.spec.square_mm};
-  auto report = calibrate_board(c.empty.bgr, board, options);
-  EXPECT_TRUE(report.calibration) << report.reason;
-  if (report.calibration) c.cal = *report.calibration;
-  return c;
+  synth::WorkplaneSceneSpec spec = synth::random_workplane_scene({}, 11);
+  spec.boxes.resize(1);  // the purple box, 56 x 52 x 60 mm
+  return calibrated_scene(std::move(spec), true);
 }
 
 TEST(Locate, DarkSideOverDarkSquaresIsOneObject) {
