@@ -90,6 +90,12 @@ std::variant<LoadedImage, LoadError> load_image_reduced(const std::string& path,
     return make_error(LoadErrorKind::kNotFound, path, "cannot open the file; check the path");
   std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(file)),
                              std::istreambuf_iterator<char>());
+  return decode_image_reduced(bytes, path, options);
+}
+
+std::variant<LoadedImage, LoadError> decode_image_reduced(const std::vector<uint8_t>& bytes,
+                                                          const std::string& path,
+                                                          const LoadOptions& options) {
   long long w = 0, h = 0;
   const bool is_jpeg = bytes.size() > 2 && bytes[0] == 0xFF && bytes[1] == 0xD8;
   if (is_jpeg && options.reduce_above_megapixels > 0 && peek_size(bytes, w, h) &&

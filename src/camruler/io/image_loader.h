@@ -41,5 +41,8 @@ std::variant<cv::Mat, LoadError> decode_image(const std::vector<uint8_t>& bytes,
 // As load_image, with the optional reduced decode of very large JPEGs.
 std::variant<LoadedImage, LoadError> load_image_reduced(const std::string& path,
                                                         const LoadOptions& options);
+std::variant<LoadedImage, LoadError> decode_image_reduced(const std::vector<uint8_t>& bytes,
+                                                          const std::string& name,
+                                                          const LoadOptions& options);
 
 }  // namespace camruler::io
