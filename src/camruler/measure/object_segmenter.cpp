@@ -1,5 +1,7 @@
 #include "camruler/measure/object_segmenter.h"
 
+#include "camruler/measure/cast_shadow.h"
+#include "camruler/measure/pale_object_edges.h"
 #include "camruler/measure/paper_illumination.h"
 #include "camruler/measure/subpixel_outline.h"
 
@@ -7,9 +9,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace camruler::measure {
 namespace {
+
+// Working grids are sized by the reference's area; these caps keep a huge reference from
+// allocating gigabytes (the coarse grid loses resolution first, then the search gives up).
+constexpr double kMaxCoarsePixels = 4e6;
+constexpr double kMaxEdgePixels = 8e6;
+constexpr double kMaxFinePixels = 16e6;
+constexpr double kMinCoarsePxPerMm = 0.25;
 
 // Grid that maps sheet mm to pixels: u = (x - origin_mm.x) * px_per_mm.
 struct Grid {
@@ -21,7 +31,23 @@ struct Grid {
             0,         1};
   }
   cv::Point2d to_sheet(const cv::Point2d& px) const { return origin_mm + px / px_per_mm; }
+  cv::Point to_px(const cv::Point2d& mm) const {
+    return cv::Point(int(std::round((mm.x - origin_mm.x) * px_per_mm)),
+                     int(std::round((mm.y - origin_mm.y) * px_per_mm)));
+  }
 };
+
+// The sheet and a margin around it at `px_per_mm`, lowered until it fits `max_pixels`.
+std::optional<Grid> sheet_grid(double W, double H, double margin_mm, double px_per_mm,
+                               double max_pixels) {
+  const double area_mm2 = (W + 2 * margin_mm) * (H + 2 * margin_mm);
+  px_per_mm = std::min(px_per_mm, std::sqrt(max_pixels / std::max(area_mm2, 1.0)));
+  if (!(px_per_mm >= kMinCoarsePxPerMm)) return std::nullopt;
+  Grid g{{-margin_mm, -margin_mm}, px_per_mm, {}};
+  g.size = cv::Size(int(std::ceil((W + 2 * margin_mm) * px_per_mm)),
+                    int(std::ceil((H + 2 * margin_mm) * px_per_mm)));
+  return g;
+}
 
 cv::Mat warp(const cv::Mat& bgr, const PlaneHomography& sheet_from_image, const Grid& grid) {
   cv::Mat out;
@@ -29,6 +55,200 @@ cv::Mat warp(const cv::Mat& bgr, const PlaneHomography& sheet_from_image, const 
   cv::warpPerspective(bgr, out, cv::Mat(grid_from_image), grid.size, cv::INTER_LINEAR,
                       cv::BORDER_CONSTANT, cv::Scalar(0, 0, 0));
   return out;
+}
+
+// The sheet's rectangle inset by `inset_mm`, in grid pixels.
+cv::Rect sheet_rect(const Grid& g, double W, double H, double inset_mm) {
+  return cv::Rect(g.to_px({inset_mm, inset_mm}), g.to_px({W - inset_mm, H - inset_mm}));
+}
+
+cv::Mat rect_mask(cv::Size size, const cv::Rect& r) {
+  cv::Mat m = cv::Mat::zeros(size, CV_8U);
+  cv::rectangle(m, r, cv::Scalar(255), cv::FILLED);
+  return m;
+}
+
+cv::Mat luma_ratio(const cv::Mat& bgr, const cv::Mat& paper) {
+  return 1.0 - paper_luma_difference(bgr, paper);
+}
+
+// GrabCut draws from cv::theRNG(): seed it from the input so the same photo gives the same
+// outline in any thread, and leave the caller's generator as it was.
+class SeededRng {
+ public:
+  explicit SeededRng(uint64_t seed) : saved_(cv::theRNG().state) { cv::theRNG().state = seed; }
+  ~SeededRng() { cv::theRNG().state = saved_; }
+  SeededRng(const SeededRng&) = delete;
+  SeededRng& operator=(const SeededRng&) = delete;
+
+ private:
+  uint64_t saved_;
+};
+
+uint64_t seed_from(const cv::Mat& bgr_roi) {
+  const cv::Scalar s = cv::sum(bgr_roi);
+  return 0x9E3779B97F4A7C15ull ^ (uint64_t(s[0]) * 31 + uint64_t(s[1]) * 17 + uint64_t(s[2]) +
+                                  uint64_t(bgr_roi.cols) * 1000003ull + uint64_t(bgr_roi.rows));
+}
+
+// Off the paper, an object continues roughly straight across the sheet's edge: growth onto the
+// table is allowed within a 45-degree cone from where the object meets the inset sheet edge.
+cv::Mat growth_cone(const cv::Mat& component, const cv::Rect& inner) {
+  cv::Mat cone = cv::Mat::zeros(component.size(), CV_8U);
+  const int rows = component.rows, cols = component.cols;
+  auto span = [&](bool horizontal_edge, int line) -> std::optional<std::pair<int, int>> {
+    int lo = INT32_MAX, hi = -1;
+    for (int d = -1; d <= 1; ++d) {
+      const int l = line + d;
+      if (horizontal_edge ? (l < 0 || l >= rows) : (l < 0 || l >= cols)) continue;
+      const int n = horizontal_edge ? cols : rows;
+      for (int i = 0; i < n; ++i)
+        if (horizontal_edge ? component.at<uchar>(l, i) : component.at<uchar>(i, l))
+          lo = std::min(lo, i), hi = std::max(hi, i);
+    }
+    if (hi < 0) return std::nullopt;
+    return std::make_pair(lo, hi);
+  };
+  const int top = inner.y, bottom = inner.br().y - 1, left = inner.x, right = inner.br().x - 1;
+  if (auto s = span(true, top))
+    for (int y = 0; y <= top; ++y)
+      for (int x = std::max(0, s->first - (top - y)); x <= std::min(cols - 1, s->second + top - y);
+           ++x)
+        cone.at<uchar>(y, x) = 255;
+  if (auto s = span(true, bottom))
+    for (int y = bottom; y < rows; ++y)
+      for (int x = std::max(0, s->first - (y - bottom));
+           x <= std::min(cols - 1, s->second + y - bottom); ++x)
+        cone.at<uchar>(y, x) = 255;
+  if (auto s = span(false, left))
+    for (int x = 0; x <= left; ++x)
+      for (int y = std::max(0, s->first - (left - x));
+           y <= std::min(rows - 1, s->second + left - x); ++y)
+        cone.at<uchar>(y, x) = 255;
+  if (auto s = span(false, right))
+    for (int x = right; x < cols; ++x)
+      for (int y = std::max(0, s->first - (x - right));
+           y <= std::min(rows - 1, s->second + x - right); ++y)
+        cone.at<uchar>(y, x) = 255;
+  return cone;
+}
+
+// Grows an object crossing the sheet's edge onto the table: GrabCut seeded with its part on the
+// paper as foreground, the bare paper and the table away from where it crosses as background.
+cv::Mat grow_onto_table(const cv::Mat& rect, const cv::Mat& component, const cv::Mat& on_sheet,
+                        const cv::Mat& object_mask, const cv::Rect& inner, const cv::Rect& box,
+                        int pad) {
+  const cv::Mat k3 = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(3, 3));
+  const cv::Rect roi =
+      cv::Rect(box.x - pad, box.y - pad, box.width + 2 * pad, box.height + 2 * pad) &
+      cv::Rect(cv::Point(0, 0), rect.size());
+  const cv::Mat cone = growth_cone(component, inner);
+  cv::Mat gc(roi.size(), CV_8U, cv::Scalar(cv::GC_PR_BGD));
+  gc.setTo(cv::GC_BGD, on_sheet(roi) & ~object_mask(roi));
+  gc.setTo(cv::GC_BGD, ~on_sheet(roi) & ~cone(roi));
+  cv::Mat seed;
+  cv::erode(component(roi), seed, k3);
+  if (cv::countNonZero(seed) == 0) return component;
+  gc.setTo(cv::GC_FGD, seed);
+  // Table pixels touching the object are a likely continuation of it.
+  cv::Mat near;
+  cv::dilate(component(roi), near, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(9, 9)));
+  gc.setTo(cv::GC_PR_FGD, near & cone(roi) & ~on_sheet(roi) & (gc == cv::GC_PR_BGD));
+  cv::Mat bgd, fgd;
+  try {
+    const SeededRng rng(seed_from(rect(roi)));
+    cv::grabCut(rect(roi), gc, cv::Rect(), bgd, fgd, 3, cv::GC_INIT_WITH_MASK);
+  } catch (const cv::Exception&) {
+    return component;
+  }
+  const cv::Mat fg = (gc == cv::GC_FGD) | (gc == cv::GC_PR_FGD);
+  cv::Mat grown = cv::Mat::zeros(rect.size(), CV_8U);
+  grown(roi).setTo(255, fg);
+  grown &= cone | on_sheet;
+  // Keep only what is connected to the seed.
+  cv::Mat labels;
+  cv::connectedComponents(grown, labels, 8, CV_32S);
+  cv::Point seed_pt;
+  cv::minMaxLoc(seed, nullptr, nullptr, nullptr, &seed_pt);
+  const int keep = labels.at<int>(seed_pt + roi.tl());
+  return keep > 0 ? cv::Mat((labels == keep) | component) : component;
+}
+
+// Paper-coloured darkening in a ring around the object, relative to its area.
+double shadow_fraction(const cv::Mat& component, const cv::Mat& diff, const cv::Mat& on_sheet,
+                       double object_threshold) {
+  cv::Mat ring_outer, ring_inner;
+  cv::dilate(component, ring_outer, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(21, 21)));
+  cv::dilate(component, ring_inner, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
+  const cv::Mat ring = ring_outer & ~ring_inner & on_sheet;
+  const cv::Mat shadowish = (diff > 0.07) & (diff <= object_threshold) & ring;
+  return double(cv::countNonZero(shadowish)) / std::max(1, cv::countNonZero(component));
+}
+
+float median_in(const cv::Mat& values_f32, const cv::Mat& mask, std::vector<float>* all = nullptr) {
+  std::vector<float> v;
+  for (int y = 0; y < mask.rows; ++y) {
+    const uchar* m = mask.ptr<uchar>(y);
+    const float* p = values_f32.ptr<float>(y);
+    for (int x = 0; x < mask.cols; ++x)
+      if (m[x]) v.push_back(p[x]);
+  }
+  if (v.empty()) return 0;
+  auto mid = v.begin() + v.size() / 2;
+  std::nth_element(v.begin(), mid, v.end());
+  const float median = *mid;
+  if (all) *all = std::move(v);
+  return median;
+}
+
+// Below this median "unlike paper" level an object is pale: its colour cannot place its edge.
+constexpr double kPaleLevel = 0.2;
+
+// A pale object at fine resolution: the region its outline encloses inside `allowed` (the
+// coarse region, widened), whose border counts as the paper around it.
+cv::Mat pale_outline_mask(const cv::Mat& fine_rect, const cv::Mat& fine_paper,
+                          const cv::Mat& allowed, double px_per_mm,
+                          const SegmenterOptions& options) {
+  EnclosedRegionOptions eo;
+  eo.min_area_mm2 = options.min_object_area_mm2;
+  const cv::Mat enclosed =
+      regions_enclosed_by_edges(luma_ratio(fine_rect, fine_paper), allowed, px_per_mm, eo);
+  return with_holes_filled(enclosed);
+}
+
+// Everything the segmenter knows about the rectified sheet at coarse resolution.
+struct CoarseScene {
+  Grid grid;
+  cv::Mat rect, on_sheet, diff, object_mask, shadow_like;
+  cv::Rect inner;
+};
+
+// Objects that differ from paper in colour, and pale ones enclosed by an outline. Pixels inside
+// an outline are never shadow: `scene.shadow_like` loses them.
+cv::Mat coarse_objects(const cv::Mat& bgr, const PlaneHomography& sheet_from_image,
+                       const PaperIllumination& illumination, CoarseScene& scene, double W,
+                       double H, double margin_mm, const SegmenterOptions& options) {
+  cv::Mat colour = (scene.diff > options.object_threshold) & scene.on_sheet;
+  const cv::Mat k3 = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(3, 3));
+  cv::morphologyEx(colour, colour, cv::MORPH_OPEN, k3);
+  // Pale objects: outlines found on a grid twice as fine, where the thin edge lines still show.
+  if (auto edge_grid = sheet_grid(W, H, margin_mm, 2 * scene.grid.px_per_mm, kMaxEdgePixels)) {
+    const cv::Mat edge_rect = warp(bgr, sheet_from_image, *edge_grid);
+    const cv::Mat paper =
+        illumination.render(edge_grid->size, edge_grid->px_per_mm, edge_grid->origin_mm);
+    const cv::Mat on_sheet = rect_mask(edge_grid->size, sheet_rect(*edge_grid, W, H, 1.5));
+    EnclosedRegionOptions eo;
+    eo.min_area_mm2 = options.min_object_area_mm2;
+    const cv::Mat enclosed =
+        regions_enclosed_by_edges(luma_ratio(edge_rect, paper), on_sheet, edge_grid->px_per_mm, eo);
+    cv::Mat enclosed_coarse;
+    cv::resize(enclosed, enclosed_coarse, scene.grid.size, 0, 0, cv::INTER_AREA);
+    const cv::Mat inside_outline = (enclosed_coarse > 127) & scene.on_sheet;
+    colour |= inside_outline;
+    scene.shadow_like &= ~inside_outline;
+  }
+  cv::morphologyEx(colour, colour, cv::MORPH_CLOSE, k3);
+  return colour;
 }
 
 }  // namespace
@@ -39,97 +259,59 @@ std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,
                                              const SegmenterOptions& options) {
   const double W = reference.short_mm, H = reference.long_mm;
   const double m = options.margin_mm;
-  Grid coarse{{-m, -m}, options.coarse_px_per_mm, {}};
-  coarse.size = cv::Size(int(std::ceil((W + 2 * m) * coarse.px_per_mm)),
-                         int(std::ceil((H + 2 * m) * coarse.px_per_mm)));
-  const cv::Mat rect = warp(bgr, sheet_from_image, coarse);
+  const auto grid = sheet_grid(W, H, m, options.coarse_px_per_mm, kMaxCoarsePixels);
+  if (!grid || bgr.empty()) return {};
+  CoarseScene scene;
+  scene.grid = *grid;
+  const Grid& coarse = scene.grid;
+  const double c_ppm = coarse.px_per_mm;
+  scene.rect = warp(bgr, sheet_from_image, coarse);
 
   // Pixels on the paper, kept clear of its edge (where the table bleeds in).
   const double edge_mm = 1.5;
-  cv::Mat on_sheet = cv::Mat::zeros(coarse.size, CV_8U);
-  cv::rectangle(on_sheet,
-                cv::Rect(cv::Point(int(std::ceil((m + edge_mm) * coarse.px_per_mm)),
-                                   int(std::ceil((m + edge_mm) * coarse.px_per_mm))),
-                         cv::Point(int((m + W - edge_mm) * coarse.px_per_mm),
-                                   int((m + H - edge_mm) * coarse.px_per_mm))),
-                cv::Scalar(255), cv::FILLED);
-  auto illumination = PaperIllumination::fit(rect, on_sheet, coarse.px_per_mm,
-                                             {m * coarse.px_per_mm, m * coarse.px_per_mm});
+  scene.on_sheet = rect_mask(coarse.size, sheet_rect(coarse, W, H, edge_mm));
+  auto illumination =
+      PaperIllumination::fit(scene.rect, scene.on_sheet, c_ppm, {m * c_ppm, m * c_ppm});
   if (!illumination) return {};
-  const cv::Mat paper = illumination->render(coarse.size, coarse.px_per_mm, coarse.origin_mm);
-  const cv::Mat diff = paper_difference(rect, paper);
-
-  cv::Mat object_mask = (diff > options.object_threshold) & on_sheet;
+  const cv::Mat paper = illumination->render(coarse.size, c_ppm, coarse.origin_mm);
+  scene.diff = paper_difference(scene.rect, paper);
+  scene.shadow_like = shadow_like_pixels(luma_ratio(scene.rect, paper),
+                                         paper_chroma_difference(scene.rect, paper), {});
+  scene.object_mask = coarse_objects(bgr, sheet_from_image, *illumination, scene, W, H, m, options);
+  const cv::Mat& object_mask = scene.object_mask;
+  const cv::Mat& diff = scene.diff;
+  const cv::Mat& on_sheet = scene.on_sheet;
   const cv::Mat k3 = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(3, 3));
-  cv::morphologyEx(object_mask, object_mask, cv::MORPH_OPEN, k3);
-  cv::morphologyEx(object_mask, object_mask, cv::MORPH_CLOSE, k3);
 
   cv::Mat labels, stats, centroids;
   const int count =
       cv::connectedComponentsWithStats(object_mask, labels, stats, centroids, 8, CV_32S);
   std::vector<SegmentedObject> objects;
-  const double min_area_px = options.min_object_area_mm2 * coarse.px_per_mm * coarse.px_per_mm;
-  const cv::Rect sheet_inner(cv::Point(int(std::ceil((m + edge_mm) * coarse.px_per_mm)) + 1,
-                                       int(std::ceil((m + edge_mm) * coarse.px_per_mm)) + 1),
-                             cv::Point(int((m + W - edge_mm) * coarse.px_per_mm) - 2,
-                                       int((m + H - edge_mm) * coarse.px_per_mm) - 2));
+  const double min_area_px = options.min_object_area_mm2 * c_ppm * c_ppm;
+  const cv::Rect sheet_rect_px = sheet_rect(coarse, W, H, edge_mm);
+  const cv::Rect sheet_inner(sheet_rect_px.tl() + cv::Point(1, 1),
+                             sheet_rect_px.br() - cv::Point(2, 2));
   for (int label = 1; label < count; ++label) {
     if (stats.at<int>(label, cv::CC_STAT_AREA) < min_area_px) continue;
     const cv::Rect box(
         stats.at<int>(label, cv::CC_STAT_LEFT), stats.at<int>(label, cv::CC_STAT_TOP),
         stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT));
-    cv::Mat component = labels == label;
+    // Nested regions (prints, a photo, a white strip inside a coloured outline) are one object.
+    cv::Mat component = with_holes_filled(labels == label);
+    // Cast shadows belong to no object.
+    component = without_cast_shadow(component, scene.shadow_like, {});
+    if (cv::countNonZero(component) < min_area_px) continue;
     SegmentedObject object;
     object.overhangs_sheet = (box & sheet_inner) != box;
     // A thin sliver along the sheet's edge is the table showing through a misfit, not an object.
-    if (object.overhangs_sheet && std::min(box.width, box.height) < 3 * coarse.px_per_mm) continue;
+    if (object.overhangs_sheet && std::min(box.width, box.height) < 3 * c_ppm) continue;
 
     cv::Mat full_component = component;
-    if (object.overhangs_sheet) {
-      // Grow onto the table: GrabCut seeded with the object's part on the paper as foreground
-      // and the bare paper as background.
-      const int pad = int(m * coarse.px_per_mm);
-      const cv::Rect roi =
-          cv::Rect(box.x - pad, box.y - pad, box.width + 2 * pad, box.height + 2 * pad) &
-          cv::Rect(cv::Point(0, 0), coarse.size);
-      cv::Mat gc(roi.size(), CV_8U, cv::Scalar(cv::GC_PR_BGD));
-      gc.setTo(cv::GC_BGD, on_sheet(roi) & ~object_mask(roi));
-      cv::Mat seed;
-      cv::erode(component(roi), seed, k3);
-      gc.setTo(cv::GC_FGD, seed);
-      // Table pixels touching the object are a likely continuation of it.
-      cv::Mat near;
-      cv::dilate(component(roi), near,
-                 cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(9, 9)));
-      gc.setTo(cv::GC_PR_FGD, near & ~on_sheet(roi) & (gc == cv::GC_PR_BGD));
-      cv::Mat bgd, fgd;
-      try {
-        cv::grabCut(rect(roi), gc, cv::Rect(), bgd, fgd, 3, cv::GC_INIT_WITH_MASK);
-        cv::Mat fg = (gc == cv::GC_FGD) | (gc == cv::GC_PR_FGD);
-        // Keep only what is connected to the seed.
-        cv::Mat grown = cv::Mat::zeros(coarse.size, CV_8U);
-        grown(roi).setTo(255, fg);
-        cv::Mat lab2;
-        cv::connectedComponents(grown, lab2, 8, CV_32S);
-        cv::Point seed_pt;
-        cv::minMaxLoc(seed, nullptr, nullptr, nullptr, &seed_pt);
-        const int keep = lab2.at<int>(seed_pt + roi.tl());
-        if (keep > 0) full_component = (lab2 == keep) | component;
-      } catch (const cv::Exception&) {
-        full_component = component;
-      }
-    }
-
-    // Shadow cue: paper-coloured darkening in a ring around the object.
-    cv::Mat ring_outer, ring_inner;
-    cv::dilate(full_component, ring_outer,
-               cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(21, 21)));
-    cv::dilate(full_component, ring_inner,
-               cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
-    cv::Mat ring = ring_outer & ~ring_inner & on_sheet;
-    cv::Mat shadowish = (diff > 0.07) & (diff <= options.object_threshold) & ring;
+    if (object.overhangs_sheet)
+      full_component = grow_onto_table(scene.rect, component, on_sheet, object_mask, sheet_inner,
+                                       box, int(m * c_ppm));
     object.shadow_fraction =
-        double(cv::countNonZero(shadowish)) / std::max(1, cv::countNonZero(full_component));
+        shadow_fraction(full_component, diff, on_sheet, options.object_threshold);
 
     // Fine pass.
     const cv::Rect cbox = cv::boundingRect(full_component);
@@ -140,6 +322,8 @@ std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,
     const double pad_mm = 3.0;
     const cv::Point2d tl = coarse.to_sheet(cbox.tl()) - cv::Point2d(pad_mm, pad_mm);
     const cv::Point2d br = coarse.to_sheet(cbox.br()) + cv::Point2d(pad_mm, pad_mm);
+    const double fine_area_mm2 = (br.x - tl.x) * (br.y - tl.y);
+    fine.px_per_mm = std::min(fine.px_per_mm, std::sqrt(kMaxFinePixels / fine_area_mm2));
     fine.origin_mm = tl;
     fine.size = cv::Size(int(std::ceil((br.x - tl.x) * fine.px_per_mm)),
                          int(std::ceil((br.y - tl.y) * fine.px_per_mm)));
@@ -169,13 +353,8 @@ std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,
     cv::Mat core = to_fine(coarse_core);
     if (cv::countNonZero(core) == 0) core = region;
     std::vector<float> levels;
-    for (int y = 0; y < core.rows; ++y)
-      for (int x = 0; x < core.cols; ++x)
-        if (core.at<uchar>(y, x)) levels.push_back(fine_diff.at<float>(y, x));
+    const double level = median_in(fine_diff, core, &levels);
     if (levels.empty()) continue;
-    auto mid = levels.begin() + levels.size() / 2;
-    std::nth_element(levels.begin(), mid, levels.end());
-    const double level = *mid;
     {
       // Brightness spread inside: shaded faces of a box differ, a flat object is uniform.
       auto q1 = levels.begin() + levels.size() / 10, q9 = levels.begin() + (levels.size() * 9) / 10;
@@ -184,48 +363,41 @@ std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,
       std::nth_element(levels.begin(), q9, levels.end());
       object.shading_spread = (*q9 - lo) / std::max(level, 1e-3);
     }
-    // Locate the boundary on luma alone when the object is clearly darker than paper (see
-    // paper_luma_difference); colour only when brightness alone cannot tell it from paper.
-    double threshold = std::max(0.5 * level, 0.12);
-    {
-      const cv::Mat luma_diff = paper_luma_difference(fine_rect, fine_paper);
-      std::vector<float> luma_levels;
-      for (int y = 0; y < core.rows; ++y)
-        for (int x = 0; x < core.cols; ++x)
-          if (core.at<uchar>(y, x)) luma_levels.push_back(luma_diff.at<float>(y, x));
-      auto lmid = luma_levels.begin() + luma_levels.size() / 2;
-      std::nth_element(luma_levels.begin(), lmid, luma_levels.end());
-      if (*lmid >= 0.25) {
-        fine_diff = luma_diff;
-        threshold = 0.5 * *lmid;
-      }
-    }
     const cv::Mat allowed = to_fine(coarse_allowed);
-    cv::Mat fine_mask = (fine_diff > threshold) & allowed;
-    {
+    cv::Mat fine_mask;
+    double threshold = 0.5;
+    if (level < kPaleLevel) {
+      // A pale object: its outline, not its colour, says where it ends.
+      fine_mask = pale_outline_mask(fine_rect, fine_paper, allowed, fine.px_per_mm, options);
+      if (cv::countNonZero(fine_mask) < 0.5 * cv::countNonZero(region)) fine_mask = region.clone();
+      fine_mask.convertTo(fine_diff, CV_32F, 1.0 / 255);
+    } else {
+      threshold = std::max(0.5 * level, 0.12);
+      // Locate the boundary on luma alone when the object is clearly darker than paper (see
+      // paper_luma_difference); colour only when brightness alone cannot tell it from paper.
+      const cv::Mat luma_diff = paper_luma_difference(fine_rect, fine_paper);
+      const float luma_level = median_in(luma_diff, core);
+      if (luma_level >= 0.25) {
+        fine_diff = luma_diff;
+        threshold = 0.5 * luma_level;
+      }
+      fine_mask = (fine_diff > threshold) & allowed;
       // A coloured object's cast shadow is dark paper, not colour: drop paper-coloured pixels
       // (the shadow), keeping a pixel of margin so the luma boundary decides the exact edge.
       const cv::Mat chroma = paper_chroma_difference(fine_rect, fine_paper);
-      std::vector<float> cl;
-      for (int y = 0; y < core.rows; ++y)
-        for (int x = 0; x < core.cols; ++x)
-          if (core.at<uchar>(y, x)) cl.push_back(chroma.at<float>(y, x));
-      auto cmid = cl.begin() + cl.size() / 2;
-      std::nth_element(cl.begin(), cmid, cl.end());
-      if (*cmid > 0.25) {
-        cv::Mat coloured = chroma > 0.4 * *cmid;
+      const float chroma_level = median_in(chroma, core);
+      if (chroma_level > 0.25) {
+        cv::Mat coloured = chroma > 0.4 * chroma_level;
         cv::morphologyEx(coloured, coloured, cv::MORPH_OPEN, k3);
         cv::dilate(coloured, coloured, k3, cv::Point(-1, -1), 2);
         fine_mask &= coloured;
       }
+      // Inside the outline, everything belongs to the object (a white strip, a photo).
+      fine_mask = with_holes_filled(fine_mask);
     }
     if (object.overhangs_sheet) {
       // Off the paper the ratio to paper means nothing: there the GrabCut region decides.
-      cv::Mat sheet_fine = cv::Mat::zeros(fine.size, CV_8U);
-      const cv::Point2d s0 = (cv::Point2d(0, 0) - fine.origin_mm) * fine.px_per_mm;
-      const cv::Point2d s1 = (cv::Point2d(W, H) - fine.origin_mm) * fine.px_per_mm;
-      cv::rectangle(sheet_fine, cv::Rect(cv::Point(s0), cv::Point(s1)), cv::Scalar(255),
-                    cv::FILLED);
+      const cv::Mat sheet_fine = rect_mask(fine.size, sheet_rect(fine, W, H, 0));
       fine_mask = (fine_mask & sheet_fine) | (region & ~sheet_fine);
     }
     std::vector<cv::Point2d> outline = subpixel_outline(fine_mask, fine_diff, threshold, 3);
