@@ -67,8 +67,16 @@ class WebServerTest : public ::testing::Test {
   }
   // The request is sent whole and the connection left open (cpp-httplib drops a half-closed
   // one unanswered); it ends with "Connection: close" so that the server closes it.
+  // Requests are written with "Host: x"; the server's own address is put there, since the
+  // server answers no other.
   std::string raw(const std::string& request, bool half_close = false) {
-    return raw_exchange(server_->port(), request, half_close);
+    return raw_exchange(server_->port(), with_host(request), half_close);
+  }
+  std::string with_host(std::string request) const {
+    const auto at = request.find("\r\nHost: x\r\n");
+    if (at != std::string::npos)
+      request.replace(at, 9, "\r\nHost: 127.0.0.1:" + std::to_string(server_->port()));
+    return request;
   }
   void expect_alive() {
     auto res = client().Get("/api/health");
@@ -299,7 +307,8 @@ TEST_F(WebServerTest, TruncatedUploadsDoNotHurtTheServer) {
   const std::string closed = raw(head + jpeg.substr(0, jpeg.size() / 2), true);
   EXPECT_EQ(closed.find("HTTP/1.1 200"), std::string::npos) << closed;
   // The client stalls with the connection open: dropped after the read timeout.
-  const std::string stalled = raw_exchange(server_->port(), head + jpeg.substr(0, 100), false, 15);
+  const std::string stalled =
+      raw_exchange(server_->port(), with_host(head + jpeg.substr(0, 100)), false, 15);
   EXPECT_EQ(stalled.find("HTTP/1.1 200"), std::string::npos) << stalled;
   expect_alive();
   // A complete upload whose JPEG itself is cut short reaches the handler (the decoder says why).

@@ -1,5 +1,7 @@
 #include "camruler/server/web_server.h"
 
+#include "camruler/server/http_edge.h"
+#include "camruler/server/log_escape.h"
 #include "camruler/server/upload_checks.h"
 #include "camruler/server/web_assets.h"
 
@@ -56,6 +58,116 @@ bool starts_with(const std::string& s, std::string_view prefix) {
   return s.size() >= prefix.size() && std::string_view(s).substr(0, prefix.size()) == prefix;
 }
 
+const httplib::Headers kSafetyHeaders = {
+    {"X-Content-Type-Options", "nosniff"},
+    {"Referrer-Policy", "no-referrer"},
+    {"X-Frame-Options", "DENY"},
+    {"Content-Security-Policy",
+     "default-src 'self'; img-src 'self' blob: data:; style-src 'self'; script-src 'self'; "
+     "connect-src 'self'; object-src 'none'; base-uri 'none'; frame-ancestors 'none'"},
+};
+
+const char* reason_phrase(int status) {
+  switch (status) {
+    case 400:
+      return "Bad Request";
+    case 403:
+      return "Forbidden";
+    case 408:
+      return "Request Timeout";
+    case 411:
+      return "Length Required";
+    case 413:
+      return "Payload Too Large";
+    case 414:
+      return "URI Too Long";
+    case 415:
+      return "Unsupported Media Type";
+    case 416:
+      return "Range Not Satisfiable";
+    case 417:
+      return "Expectation Failed";
+    case 431:
+      return "Request Header Fields Too Large";
+    case 503:
+      return "Service Unavailable";
+    case 505:
+      return "HTTP Version Not Supported";
+    default:
+      return "Error";
+  }
+}
+
+// The whole response to a request the edge refused, in the API's JSON error shape.
+std::string render_refusal(const EdgeRefusal& refusal) {
+  const std::string body = dump(api_error(refusal.status, refusal.code, refusal.message).body);
+  std::string out = "HTTP/1.1 " + std::to_string(refusal.status) + " " +
+                    reason_phrase(refusal.status) + "\r\nContent-Type: " + kJson +
+                    "\r\nContent-Length: " + std::to_string(body.size()) +
+                    "\r\nConnection: close\r\n";
+  if (refusal.status == 503) out += "Retry-After: 5\r\n";
+  for (const auto& [name, value] : kSafetyHeaders) out += name + ": " + value + "\r\n";
+  return out + "\r\n" + body;
+}
+
+// cpp-httplib's accept loop passes each socket through the task queue to
+// process_and_close_socket(): both are replaced so that the socket goes to the edge at once, on
+// the accept thread, and a complete request comes back through answer().
+class InlineTaskQueue final : public httplib::TaskQueue {
+ public:
+  void enqueue(std::function<void()> fn) override { fn(); }
+  void shutdown() override {}
+};
+
+// One received request as cpp-httplib's stream: read from memory, written to the socket.
+class ReceivedStream final : public httplib::Stream {
+ public:
+  ReceivedStream(const ReceivedRequest& request, std::chrono::milliseconds write_timeout)
+      : request_(request), write_timeout_(write_timeout) {}
+  bool is_readable() const override { return read_ < request_.bytes.size(); }
+  bool is_writable() const override { return true; }
+  ssize_t read(char* ptr, size_t size) override {
+    size = std::min(size, request_.bytes.size() - read_);
+    std::copy_n(request_.bytes.data() + read_, size, ptr);
+    read_ += size;
+    return ssize_t(size);
+  }
+  ssize_t write(const char* ptr, size_t size) override {
+    return write_all(request_.fd, ptr, size, write_timeout_) ? ssize_t(size) : -1;
+  }
+  void get_remote_ip_and_port(std::string& ip, int& port) const override {
+    ip = request_.peer_ip;
+    port = request_.peer_port;
+  }
+  void get_local_ip_and_port(std::string& ip, int& port) const override {
+    ip = request_.local_ip;
+    port = request_.local_port;
+  }
+  socket_t socket() const override { return request_.fd; }
+
+ private:
+  const ReceivedRequest& request_;
+  std::chrono::milliseconds write_timeout_;
+  std::size_t read_ = 0;
+};
+
+class EdgeServer final : public httplib::Server {
+ public:
+  std::function<void(socket_t)> adopt;  // set before listening
+
+  void answer(ReceivedRequest& request, std::chrono::milliseconds write_timeout) {
+    ReceivedStream stream(request, write_timeout);
+    bool closed = false;
+    process_request(stream, /*close_connection=*/true, closed, nullptr);
+  }
+
+ private:
+  bool process_and_close_socket(socket_t sock) override {
+    adopt(sock);
+    return true;
+  }
+};
+
 }  // namespace
 
 ApiReply api_error(int status, const std::string& code, const std::string& message) {
@@ -66,7 +178,8 @@ struct WebServer::Impl {
   ServerOptions options;
   ServerHandlers handlers;
   RequestGate gate;
-  httplib::Server http;
+  EdgeServer http;
+  std::unique_ptr<HttpEdge> edge;  // while run() runs
   int bound_port = -1;
   std::atomic<bool> stop_requested{false};
   std::atomic<bool> running{false};  // inside run()
@@ -75,6 +188,7 @@ struct WebServer::Impl {
       : options(std::move(o)), handlers(std::move(h)), gate(options.gate) {}
 
   void configure();
+  HttpEdgeOptions edge_options() const;
   void serve_asset(const httplib::Request& req, httplib::Response& res);
   void serve_upload(const httplib::Request& req, httplib::Response& res,
                     const UploadHandler& handler, const std::string& unavailable);
@@ -194,34 +308,17 @@ void WebServer::Impl::serve_upload(const httplib::Request& req, httplib::Respons
 }
 
 void WebServer::Impl::configure() {
-  const int threads = options.connection_threads > 0
-                          ? options.connection_threads
-                          : gate.options().workers + gate.options().max_waiting + 2;
-  http.new_task_queue = [threads] { return new httplib::ThreadPool(std::size_t(threads)); };
+  http.new_task_queue = [] { return new InlineTaskQueue; };
+  http.adopt = [this](socket_t sock) {
+    if (edge)
+      edge->adopt(sock);
+    else
+      ::close(sock);
+  };
+  // The edge has checked the length already; this is a second line of defence.
   http.set_payload_max_length(options.max_upload_bytes);
-  http.set_read_timeout(options.read_timeout.count());
-  http.set_write_timeout(options.write_timeout.count());
-  http.set_keep_alive_timeout(5);
-  http.set_keep_alive_max_count(100);
-  http.set_default_headers({
-      {"X-Content-Type-Options", "nosniff"},
-      {"Referrer-Policy", "no-referrer"},
-      {"X-Frame-Options", "DENY"},
-      {"Content-Security-Policy",
-       "default-src 'self'; img-src 'self' blob: data:; style-src 'self'; script-src 'self'; "
-       "connect-src 'self'; object-src 'none'; base-uri 'none'; frame-ancestors 'none'"},
-  });
-  // A client announcing an oversized body (curl does for large uploads) is told before it sends.
+  http.set_default_headers(kSafetyHeaders);
   const std::size_t max_upload = options.max_upload_bytes;
-  http.set_expect_100_continue_handler(
-      [max_upload](const httplib::Request& req, httplib::Response& res) {
-        const std::string length = req.get_header_value("Content-Length");
-        const unsigned long long n = std::strtoull(length.c_str(), nullptr, 10);
-        if (length.empty() || n <= max_upload) return 100;
-        auto [code, message] = describe_status(413, max_upload);
-        send(res, api_error(413, code, message));
-        return 413;
-      });
   // SO_REUSEADDR only: cpp-httplib's default also sets SO_REUSEPORT, which would let a second
   // `camruler serve` share the port silently instead of saying it is taken.
   http.set_socket_options([](socket_t sock) {
@@ -252,23 +349,24 @@ void WebServer::Impl::configure() {
     auto [code, message] = describe_status(res.status, max_upload);
     send(res, api_error(res.status, code, message));
   });
-  http.set_exception_handler(
-      [this](const httplib::Request& req, httplib::Response& res, std::exception_ptr error) {
-        std::string what = "unknown exception";
-        try {
-          if (error) std::rethrow_exception(error);
-        } catch (const std::exception& e) {
-          what = e.what();
-        } catch (...) {
-        }
-        if (options.log) options.log("internal error on " + req.path + ": " + what);
-        send(res, api_error(500, "internal_error",
-                            "The server failed on this request (a bug: please report it)."));
-      });
+  http.set_exception_handler([this](const httplib::Request& req, httplib::Response& res,
+                                    std::exception_ptr error) {
+    std::string what = "unknown exception";
+    try {
+      if (error) std::rethrow_exception(error);
+    } catch (const std::exception& e) {
+      what = e.what();
+    } catch (...) {
+    }
+    if (options.log)
+      options.log("internal error on " + escape_for_log(req.path) + ": " + escape_for_log(what));
+    send(res, api_error(500, "internal_error",
+                        "The server failed on this request (a bug: please report it)."));
+  });
   if (options.log) {
     http.set_logger([log = options.log](const httplib::Request& req, const httplib::Response& res) {
-      log(req.remote_addr + " " + req.method + " " + req.path + " " + std::to_string(res.status) +
-          " " + std::to_string(res.body.size()) + "B");
+      log(req.remote_addr + " " + escape_for_log(req.method) + " " + escape_for_log(req.path) +
+          " " + std::to_string(res.status) + " " + std::to_string(res.body.size()) + "B");
     });
   }
 }
@@ -308,11 +406,37 @@ std::string WebServer::url() const {
   return "http://" + (v6 ? "[" + host + "]" : host) + ":" + std::to_string(port()) + "/";
 }
 
+HttpEdgeOptions WebServer::Impl::edge_options() const {
+  HttpEdgeOptions edge;
+  edge.limits.max_body = options.max_upload_bytes;
+  edge.head_timeout = options.head_timeout;
+  edge.stall_timeout = options.read_timeout;
+  edge.write_timeout = options.write_timeout;
+  edge.max_connections = options.max_connections;
+  edge.max_connections_per_client = options.max_connections_per_client;
+  edge.max_buffered_bytes =
+      options.max_buffered_bytes > 0 ? options.max_buffered_bytes : 2 * options.max_upload_bytes;
+  edge.workers = options.connection_threads > 0
+                     ? options.connection_threads
+                     : gate.options().workers + gate.options().max_waiting + 2;
+  return edge;
+}
+
 void WebServer::run() {
-  if (impl_->bound_port <= 0) return;
-  impl_->running = true;
-  if (!impl_->stop_requested) impl_->http.listen_after_bind();
-  impl_->running = false;
+  Impl& d = *impl_;
+  if (d.bound_port <= 0) return;
+  const auto write_timeout =
+      std::chrono::duration_cast<std::chrono::milliseconds>(d.options.write_timeout);
+  d.edge = std::make_unique<HttpEdge>(
+      d.edge_options(), HostPolicy(d.options.host, d.bound_port),
+      [&d, write_timeout](ReceivedRequest& request) { d.http.answer(request, write_timeout); },
+      render_refusal, d.options.log);
+  d.edge->start();
+  d.running = true;
+  if (!d.stop_requested) d.http.listen_after_bind();
+  d.running = false;
+  // Answers what was handed to a worker, drops connections still arriving.
+  d.edge->stop();
 }
 
 void WebServer::stop() {

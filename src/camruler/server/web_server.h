@@ -1,7 +1,9 @@
 // The HTTP server of `camruler serve`: the embedded web app and the JSON API of docs/WEB_API.md,
 // over cpp-httplib. It owns the HTTP concerns (routes, limits, upload checks, the bounded worker
 // pool, timeouts, JSON errors); what a measurement is comes in as handlers, so the same server
-// runs the real pipeline (measure_service.h) or a stand-in in tests.
+// runs the real pipeline (measure_service.h) or a stand-in in tests. Every request is received
+// whole and checked by the edge (http_edge.h: sizes, framing, Host and Origin, time, connections
+// per client) before cpp-httplib parses it; docs/SECURITY.md says what that promises.
 //
 //   ServerHandlers handlers{.measure = make_measure_handler({})};
 //   WebServer server({.host = "127.0.0.1", .port = 8080}, handlers);
@@ -29,10 +31,14 @@ struct ServerOptions {
   std::size_t max_upload_bytes = 50u << 20;  // whole request body; beyond it: 413
   RequestGateOptions gate;                   // measurements at once, and queued behind them
   std::chrono::seconds queue_timeout{120};   // longest wait for a worker; then 503
-  std::chrono::seconds read_timeout{20};     // a client that stops sending is dropped
+  std::chrono::seconds read_timeout{20};     // longest pause between two bytes received; then 408
   std::chrono::seconds write_timeout{20};
-  int connection_threads = 0;                   // 0: workers + max_waiting + 2
-  std::string model_name;                       // shown by /api/health; empty: no model
+  std::chrono::seconds head_timeout{10};  // request line and headers, from connecting; then 408
+  int connection_threads = 0;           // answering complete requests; 0: workers + max_waiting + 2
+  int max_connections = 512;            // open at once; beyond: 503
+  int max_connections_per_client = 32;  // open at once from one address; beyond: 503
+  std::size_t max_buffered_bytes = 0;   // requests held in memory at once; 0: 2 uploads
+  std::string model_name;               // shown by /api/health; empty: no model
   std::function<void(const std::string&)> log;  // one line per request; empty: silent
 };
 
