@@ -1,73 +1,53 @@
 #include "camruler/io/image_loader.h"
 
+#include "camruler/io/exif_orientation.h"
+#include "camruler/io/image_admission.h"
+#include "camruler/io/jpeg_decoder.h"
+
 #include <opencv2/imgcodecs.hpp>
 
+#include <algorithm>
 #include <fstream>
-#include <iterator>
 
 namespace camruler::io {
 namespace {
 
-LoadError make_error(LoadErrorKind kind, const std::string& name, const std::string& what) {
-  return {kind, name + ": " + what};
+AdmissionPolicy policy_of(const LoadOptions& options) {
+  AdmissionPolicy policy;
+  policy.formats = options.formats;
+  policy.max_megapixels_jpeg = options.max_megapixels;
+  policy.max_megapixels_other = options.max_megapixels_other_formats;
+  return policy;
 }
 
-// Reads width and height from a PNG or JPEG header without decoding, so that an oversized image
-// is refused before its pixels are allocated. Returns false when the format is not recognised.
-bool peek_size(const std::vector<uint8_t>& b, long long& w, long long& h) {
-  if (b.size() >= 24 && b[0] == 0x89 && b[1] == 'P' && b[2] == 'N' && b[3] == 'G') {
-    w = (long long)b[16] << 24 | b[17] << 16 | b[18] << 8 | b[19];
-    h = (long long)b[20] << 24 | b[21] << 16 | b[22] << 8 | b[23];
-    return true;
-  }
-  if (b.size() >= 4 && b[0] == 0xFF && b[1] == 0xD8) {
-    size_t i = 2;
-    while (i + 9 < b.size()) {
-      if (b[i] != 0xFF) {
-        ++i;
-        continue;
-      }
-      const uint8_t marker = b[i + 1];
-      const size_t len = size_t(b[i + 2]) << 8 | b[i + 3];
-      const bool sof =
-          (marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC);
-      if (sof) {
-        h = b[i + 5] << 8 | b[i + 6];
-        w = b[i + 7] << 8 | b[i + 8];
-        return true;
-      }
-      i += 2 + len;
-    }
-  }
-  return false;
+std::string truncation_note(const DecodedJpeg& jpeg, int reduction) {
+  if (jpeg.detail_reduced)
+    return "the file is truncated: the photo is decoded with less detail than it was taken with";
+  const int missing = (jpeg.bgr.rows - jpeg.rows_with_data) * reduction;
+  return std::string("the file is truncated: the ") + edge_of_last_stored_rows(jpeg.orientation) +
+         " " + std::to_string(missing) + " pixels of the photo are missing (shown grey)";
 }
 
-bool jpeg_is_truncated(const std::vector<uint8_t>& b) {
-  if (b.size() < 2 || b[0] != 0xFF || b[1] != 0xD8) return false;
-  // A complete JPEG ends with the EOI marker (some writers pad a few bytes after it).
-  const size_t tail = std::min<size_t>(b.size(), 64);
-  for (size_t i = b.size() - tail; i + 1 < b.size(); ++i)
-    if (b[i] == 0xFF && b[i + 1] == 0xD9) return false;
-  return true;
+std::variant<LoadedImage, LoadError> decode_jpeg_image(const std::vector<uint8_t>& bytes,
+                                                       const std::string& name,
+                                                       const ImageHeader& header, int reduction) {
+  auto decoded = decode_jpeg(bytes, reduction);
+  if (auto* e = std::get_if<LoadError>(&decoded))
+    return LoadError{e->kind, name + ": " + e->message};
+  const DecodedJpeg& jpeg = std::get<DecodedJpeg>(decoded);
+  LoadedImage out;
+  out.bgr = apply_exif_orientation(jpeg.bgr, jpeg.orientation);
+  out.reduction = reduction;
+  out.original_size =
+      oriented_size(cv::Size(int(header.width), int(header.height)), jpeg.orientation);
+  out.truncated = jpeg.truncated;
+  if (jpeg.truncated) out.truncation_note = truncation_note(jpeg, reduction);
+  return out;
 }
 
-}  // namespace
-
-std::variant<cv::Mat, LoadError> decode_image(const std::vector<uint8_t>& bytes,
-                                              const std::string& name, const LoadOptions& options) {
-  if (bytes.empty())
-    return make_error(LoadErrorKind::kEmpty, name, "the file is empty; give a JPEG or PNG photo");
-  long long w = 0, h = 0;
-  if (peek_size(bytes, w, h) && double(w) * double(h) > options.max_megapixels * 1e6) {
-    return make_error(LoadErrorKind::kTooLarge, name,
-                      "the image is " + std::to_string(w) + "x" + std::to_string(h) +
-                          ", over the limit of " + std::to_string(int(options.max_megapixels)) +
-                          " megapixels; downscale it first");
-  }
-  if (jpeg_is_truncated(bytes))
-    return make_error(
-        LoadErrorKind::kTruncated, name,
-        "the JPEG file is truncated (incomplete download or copy); get the whole file");
+std::variant<LoadedImage, LoadError> decode_with_opencv(const std::vector<uint8_t>& bytes,
+                                                        const std::string& name,
+                                                        const ImageHeader& header) {
   cv::Mat image;
   try {
     image = cv::imdecode(bytes, cv::IMREAD_COLOR);
@@ -75,54 +55,77 @@ std::variant<cv::Mat, LoadError> decode_image(const std::vector<uint8_t>& bytes,
     image.release();
   }
   if (image.empty())
-    return make_error(LoadErrorKind::kNotAnImage, name,
-                      "not a readable image (JPEG, PNG, TIFF, BMP or WebP expected)");
-  if (double(image.cols) * image.rows > options.max_megapixels * 1e6)
-    return make_error(LoadErrorKind::kTooLarge, name,
-                      "the image is over the megapixel limit; downscale it first");
-  return image;
+    return LoadError{LoadErrorKind::kNotAnImage, name + ": not a readable " +
+                                                     format_name(header.format) +
+                                                     " image; re-save or re-export it"};
+  return LoadedImage{image, 1, image.size(), false, ""};
+}
+
+std::variant<LoadedImage, LoadError> decode_admitted(const std::vector<uint8_t>& bytes,
+                                                     const std::string& name,
+                                                     const LoadOptions& options) {
+  auto admitted = admit_image(bytes, name, policy_of(options));
+  if (auto* e = std::get_if<LoadError>(&admitted)) return *e;
+  const ImageHeader& header = std::get<ImageHeader>(admitted);
+  if (header.format != ImageFormat::kJpeg) return decode_with_opencv(bytes, name, header);
+  const bool reduce =
+      options.reduce_above_megapixels > 0 &&
+      double(header.width) * double(header.height) > options.reduce_above_megapixels * 1e6;
+  return decode_jpeg_image(bytes, name, header, reduce ? 2 : 1);
+}
+
+// The whole file, up to 4 bytes per pixel of the larger limit (an uncompressed BMP at the limit
+// needs 3), so that a huge file is refused before it is read.
+std::variant<std::vector<uint8_t>, LoadError> read_file(const std::string& path,
+                                                        const LoadOptions& options) {
+  std::ifstream file(path, std::ios::binary | std::ios::ate);
+  if (!file)
+    return LoadError{LoadErrorKind::kNotFound, path + ": cannot open the file; check the path"};
+  const std::streamoff size = file.tellg();
+  const double max_bytes =
+      4e6 * std::max(options.max_megapixels, options.max_megapixels_other_formats) + 65536;
+  if (size < 0 || double(size) > max_bytes)
+    return LoadError{LoadErrorKind::kTooLarge,
+                     path + ": the file is " + std::to_string(size / 1000000) +
+                         " MB, larger than any image camruler accepts; downscale it first"};
+  std::vector<uint8_t> bytes(static_cast<size_t>(size));
+  file.seekg(0);
+  if (!file.read(reinterpret_cast<char*>(bytes.data()), size))
+    return LoadError{LoadErrorKind::kNotFound, path + ": cannot read the file; check the path"};
+  return bytes;
+}
+
+std::variant<cv::Mat, LoadError> image_only(std::variant<LoadedImage, LoadError> loaded) {
+  if (auto* e = std::get_if<LoadError>(&loaded)) return *e;
+  return std::get<LoadedImage>(loaded).bgr;
+}
+
+}  // namespace
+
+std::variant<LoadedImage, LoadError> decode_image_reduced(const std::vector<uint8_t>& bytes,
+                                                          const std::string& name,
+                                                          const LoadOptions& options) {
+  return decode_admitted(bytes, name, options);
 }
 
 std::variant<LoadedImage, LoadError> load_image_reduced(const std::string& path,
                                                         const LoadOptions& options) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file)
-    return make_error(LoadErrorKind::kNotFound, path, "cannot open the file; check the path");
-  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(file)),
-                             std::istreambuf_iterator<char>());
-  return decode_image_reduced(bytes, path, options);
+  auto bytes = read_file(path, options);
+  if (auto* e = std::get_if<LoadError>(&bytes)) return *e;
+  return decode_admitted(std::get<std::vector<uint8_t>>(bytes), path, options);
 }
 
-std::variant<LoadedImage, LoadError> decode_image_reduced(const std::vector<uint8_t>& bytes,
-                                                          const std::string& path,
-                                                          const LoadOptions& options) {
-  long long w = 0, h = 0;
-  const bool is_jpeg = bytes.size() > 2 && bytes[0] == 0xFF && bytes[1] == 0xD8;
-  if (is_jpeg && options.reduce_above_megapixels > 0 && peek_size(bytes, w, h) &&
-      double(w) * double(h) > options.reduce_above_megapixels * 1e6 &&
-      double(w) * double(h) <= options.max_megapixels * 1e6 && !jpeg_is_truncated(bytes)) {
-    cv::Mat image;
-    try {
-      image = cv::imdecode(bytes, cv::IMREAD_REDUCED_COLOR_2);
-    } catch (const cv::Exception&) {
-      image.release();
-    }
-    // EXIF rotation may swap the sides; the reduction is the same either way.
-    if (!image.empty()) return LoadedImage{image, 2, cv::Size(image.cols * 2, image.rows * 2)};
-  }
-  auto full = decode_image(bytes, path, options);
-  if (auto* e = std::get_if<LoadError>(&full)) return *e;
-  cv::Mat image = std::get<cv::Mat>(full);
-  return LoadedImage{image, 1, image.size()};
+std::variant<cv::Mat, LoadError> decode_image(const std::vector<uint8_t>& bytes,
+                                              const std::string& name, const LoadOptions& options) {
+  LoadOptions full = options;
+  full.reduce_above_megapixels = 0;
+  return image_only(decode_admitted(bytes, name, full));
 }
 
 std::variant<cv::Mat, LoadError> load_image(const std::string& path, const LoadOptions& options) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file)
-    return make_error(LoadErrorKind::kNotFound, path, "cannot open the file; check the path");
-  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(file)),
-                             std::istreambuf_iterator<char>());
-  return decode_image(bytes, path, options);
+  LoadOptions full = options;
+  full.reduce_above_megapixels = 0;
+  return image_only(load_image_reduced(path, full));
 }
 
 }  // namespace camruler::io
