@@ -3,7 +3,7 @@
 file(GLOB cmd_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(camruler ${cmd_sources})
 set(app_deps)
-foreach(module core synth detect track measure stereo plane io server)
+foreach(module core synth detect track measure stereo plane eval io server)
   if(TARGET camruler_${module})
     list(APPEND app_deps camruler::${module})
   endif()

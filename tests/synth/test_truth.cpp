@@ -3,6 +3,7 @@
 #include "camruler/synth/scene.h"
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -119,6 +120,18 @@ TEST(ComputeTruth, DiscAndBoxMetrics) {
       EXPECT_LE(p.y, bbox.y + bbox.height + 1e-9);
     }
   EXPECT_GT(bbox.width, 70 * 1200 / 600.0 * 0.9);
+  // The silhouette is the hull of the projected top and bottom: it holds every projected corner
+  // and the footprint's centre, and spans the bounding box.
+  const std::vector<cv::Point2d>& hull = t.objects[1].silhouette_in_image;
+  ASSERT_GE(hull.size(), 4u);
+  std::vector<cv::Point2f> hull_f(hull.begin(), hull.end());
+  for (const auto& q : box_footprint_in_world(box))
+    for (double z : {0.0, 33.0}) {
+      const cv::Point2d p = *s.camera.project({q.x, q.y, z});
+      EXPECT_GE(cv::pointPolygonTest(hull_f, cv::Point2f(p), true), -0.01);
+    }
+  EXPECT_GT(cv::pointPolygonTest(hull_f, cv::Point2f(t.objects[1].center_in_image), false), 0);
+  EXPECT_NEAR(cv::boundingRect(hull_f).width, bbox.width, 1.01);
 }
 
 TEST(SceneTruthJson, RoundTripIsExact) {
@@ -157,7 +170,9 @@ TEST(SceneTruthJson, RoundTripIsExact) {
     EXPECT_EQ(a.overhangs_sheet, b.overhangs_sheet);
     EXPECT_EQ(a.fully_visible, b.fully_visible);
     EXPECT_EQ(a.bbox_in_image, b.bbox_in_image);
+    EXPECT_EQ(a.silhouette_in_image, b.silhouette_in_image);
   }
+  EXPECT_EQ(back->table, t.table);
 }
 
 TEST(SceneTruthJson, RejectsOtherDocumentsWithASentence) {

@@ -69,6 +69,8 @@ json scene_truth_to_json(const synth::SceneTruth& t) {
   }
   json objects = json::array();
   for (const auto& o : t.objects) {
+    json silhouette = json::array();
+    for (const auto& p : o.silhouette_in_image) silhouette.push_back(point(p));
     objects.push_back(
         {{"kind", o.kind},
          {"metrics", metrics_json(o.metrics)},
@@ -78,7 +80,8 @@ json scene_truth_to_json(const synth::SceneTruth& t) {
          {"overhangs_sheet", o.overhangs_sheet},
          {"fully_visible", o.fully_visible},
          {"bbox_in_image",
-          {o.bbox_in_image.x, o.bbox_in_image.y, o.bbox_in_image.width, o.bbox_in_image.height}}});
+          {o.bbox_in_image.x, o.bbox_in_image.y, o.bbox_in_image.width, o.bbox_in_image.height}},
+         {"silhouette_in_image", silhouette}});
   }
   json dist = json::array();
   for (int i = 0; i < 5; ++i) dist.push_back(t.distortion[i]);
@@ -93,6 +96,7 @@ json scene_truth_to_json(const synth::SceneTruth& t) {
             t.translation_cam_from_world[2]}},
           {"tilt_deg", t.tilt_deg},
           {"lighting", t.lighting},
+          {"table", t.table},
           {"sheets", sheets},
           {"objects", objects}};
 }
@@ -115,6 +119,7 @@ std::optional<synth::SceneTruth> scene_truth_from_json(const json& j, std::strin
         t.translation_cam_from_world[i] = j["translation_cam_from_world"].at(i).get<double>();
     t.tilt_deg = j.value("tilt_deg", 0.0);
     t.lighting = j.value("lighting", std::string());
+    t.table = j.value("table", std::string());
     for (const auto& s : j.at("sheets")) {
       std::array<cv::Point2d, 4> corners;
       const json& c = s.at("corners_in_image");
@@ -135,6 +140,9 @@ std::optional<synth::SceneTruth> scene_truth_from_json(const json& j, std::strin
         ot.bbox_in_image = cv::Rect2d(b.at(0).get<double>(), b.at(1).get<double>(),
                                       b.at(2).get<double>(), b.at(3).get<double>());
       }
+      if (o.contains("silhouette_in_image"))
+        for (const auto& p : o["silhouette_in_image"])
+          ot.silhouette_in_image.push_back(to_point(p));
       t.objects.push_back(ot);
     }
     return t;

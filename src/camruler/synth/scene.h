@@ -135,6 +135,8 @@ struct ObjectTruth {
   bool overhangs_sheet = false;
   bool fully_visible = true;  // whole object inside the image (occlusion is not considered)
   cv::Rect2d bbox_in_image;   // bounding box of the projected object (top and bottom of boxes)
+  // Outline of the object in the image: convex hull of its projected top and bottom (px).
+  std::vector<cv::Point2d> silhouette_in_image;
 };
 
 struct SceneTruth {
@@ -144,6 +146,7 @@ struct SceneTruth {
   std::vector<ObjectTruth> objects;
   double tilt_deg = 0;  // camera axis from straight down
   std::string lighting;
+  std::string table;  // table surface (table_surface_name)
   cv::Matx33d intrinsics;
   cv::Size image_size;
   cv::Vec<double, 5> distortion{0, 0, 0, 0, 0};  // OpenCV order k1 k2 p1 p2 k3

@@ -1,6 +1,8 @@
 // Ground truth of a SceneSpec: what a perfect measurement would report.
 #include "camruler/synth/scene.h"
 
+#include <opencv2/imgproc.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -17,10 +19,12 @@ bool inside_sheet(const SheetPlacement& sheet, const cv::Point2d& point_in_world
 struct Projected {
   cv::Rect2d bbox;
   bool inside = true;
+  std::vector<cv::Point2d> hull;  // convex hull of the points in front of the camera
 };
 
 Projected project_points(const PinholeCamera& cam, const std::vector<cv::Point3d>& points) {
   Projected out;
+  std::vector<cv::Point2f> in_front;
   double x0 = std::numeric_limits<double>::max(), y0 = x0, x1 = -x0, y1 = -x0;
   for (const auto& p : points) {
     const auto q = cam.project(p);
@@ -28,6 +32,7 @@ Projected project_points(const PinholeCamera& cam, const std::vector<cv::Point3d
       out.inside = false;
       continue;
     }
+    in_front.emplace_back(float(q->x), float(q->y));
     x0 = std::min(x0, q->x);
     y0 = std::min(y0, q->y);
     x1 = std::max(x1, q->x);
@@ -35,6 +40,11 @@ Projected project_points(const PinholeCamera& cam, const std::vector<cv::Point3d
     if (q->x < 0 || q->y < 0 || q->x > cam.width || q->y > cam.height) out.inside = false;
   }
   if (x1 >= x0) out.bbox = cv::Rect2d(x0, y0, x1 - x0, y1 - y0);
+  if (in_front.size() >= 3) {
+    std::vector<cv::Point2f> hull;
+    cv::convexHull(in_front, hull);
+    out.hull.assign(hull.begin(), hull.end());
+  }
   return out;
 }
 
@@ -66,6 +76,7 @@ ObjectTruth footprint_truth(const SceneSpec& spec, const std::string& kind,
   const Projected pr = project_points(spec.camera, pts);
   t.fully_visible = pr.inside;
   t.bbox_in_image = pr.bbox;
+  t.silhouette_in_image = pr.hull;
   return t;
 }
 

@@ -1,0 +1,50 @@
+#include "camruler/eval/measure_tally.h"
+
+#include <cmath>
+
+namespace camruler::eval {
+
+void MeasureTally::add(const SceneScore& score) {
+  ++scenes;
+  sheets_found += score.sheet_found;
+  wrong_sheets += score.wrong_sheet;
+  spurious += score.spurious;
+  for (const ObjectScore& o : score.objects) {
+    if (!o.scored) continue;
+    const bool matched = o.reports > 0;
+    split += o.reports > 1;
+    if (o.flat) {
+      ++flat_objects;
+      flat_matched += matched;
+      if (matched) flat_error_sum_mm += o.error_mm;
+    } else {
+      ++solid_objects;
+      solid_matched += matched;
+      if (matched) solid_error_sum_mm += o.error_mm;
+    }
+  }
+}
+
+double MeasureTally::flat_mae_mm() const {
+  return flat_matched ? flat_error_sum_mm / flat_matched : std::nan("");
+}
+
+double MeasureTally::solid_mae_mm() const {
+  return solid_matched ? solid_error_sum_mm / solid_matched : std::nan("");
+}
+
+std::string tilt_band(double tilt_deg) {
+  if (tilt_deg <= 10) return "0-10";
+  if (tilt_deg <= 30) return "10-30";
+  if (tilt_deg <= 50) return "30-50";
+  return "50+";
+}
+
+void GroupedTally::add(const TrueScene& truth, const SceneScore& score) {
+  all.add(score);
+  by_texture[truth.texture].add(score);
+  by_lighting[truth.lighting].add(score);
+  by_tilt[tilt_band(truth.tilt_deg)].add(score);
+}
+
+}  // namespace camruler::eval
