@@ -2,6 +2,7 @@
 #include "command.h"
 #include "exit_codes.h"
 
+#include "camruler/detect/serialized_detector.h"
 #include "camruler/detect/yolo_detector.h"
 #include "camruler/io/plane_calibration_io.h"
 #include "camruler/server/locate_service.h"
@@ -59,16 +60,20 @@ RunFn setup_serve(CLI::App& sub) {
       std::cerr << "camruler serve: --workers must be 0..64 and --queue 0..1024.\n";
       return kExitUsage;
     }
-    std::unique_ptr<detect::YoloDetector> detector;
+    std::unique_ptr<detect::YoloDetector> model;
+    // The one network of the process, shared by every endpoint and worker behind one lock: an
+    // OpenCV DNN network must not run on two threads at once.
+    std::unique_ptr<detect::SerializedDetector> detector;
     if (!args->model.empty()) {
       detect::YoloOptions yolo;
       yolo.model_path = args->model;
       std::string error;
-      detector = detect::YoloDetector::create(yolo, &error);
-      if (!detector) {
+      model = detect::YoloDetector::create(yolo, &error);
+      if (!model) {
         std::cerr << "camruler serve: " << error << "\n";
         return kExitModel;
       }
+      detector = std::make_unique<detect::SerializedDetector>(*model);
     }
 
     server::ServerOptions options;
