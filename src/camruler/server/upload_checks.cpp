@@ -4,17 +4,55 @@
 
 namespace camruler::server {
 
-std::optional<std::string> sniff_image_type(std::string_view b) {
-  auto starts = [&](std::string_view magic, size_t at = 0) {
-    return b.size() >= at + magic.size() && b.substr(at, magic.size()) == magic;
-  };
-  if (starts("\xFF\xD8\xFF")) return "image/jpeg";
-  if (starts("\x89PNG\r\n\x1A\n")) return "image/png";
-  if (starts(std::string_view("II*\0", 4)) || starts(std::string_view("MM\0*", 4)))
-    return "image/tiff";
-  if (starts("BM") && b.size() >= 26) return "image/bmp";
-  if (starts("RIFF") && starts("WEBP", 8)) return "image/webp";
-  return std::nullopt;
+namespace {
+
+std::span<const uint8_t> as_bytes(std::string_view s) {
+  return {reinterpret_cast<const uint8_t*>(s.data()), s.size()};
+}
+
+const char* error_code(io::LoadErrorKind kind) {
+  switch (kind) {
+    case io::LoadErrorKind::kEmpty:
+      return "empty_upload";
+    case io::LoadErrorKind::kTruncated:
+      return "truncated_image";
+    case io::LoadErrorKind::kTooLarge:
+      return "image_too_large";
+    case io::LoadErrorKind::kNotAnImage:
+    case io::LoadErrorKind::kNotFound:
+      break;
+  }
+  return "unsupported_media_type";
+}
+
+int status_of(io::LoadErrorKind kind) {
+  if (kind == io::LoadErrorKind::kTooLarge) return 413;
+  if (kind == io::LoadErrorKind::kNotAnImage) return 415;
+  return 400;
+}
+
+}  // namespace
+
+std::optional<std::string> sniff_image_type(std::string_view bytes, io::ImageFormatSet accepted) {
+  auto format = io::sniff_image_format(as_bytes(bytes));
+  if (!format || !accepted.contains(*format)) return std::nullopt;
+  return io::mime_type(*format);
+}
+
+io::AdmissionPolicy default_upload_policy() {
+  io::AdmissionPolicy policy;
+  policy.formats = io::ImageFormatSet::photo_formats();
+  policy.max_megapixels_jpeg = 100.0;
+  policy.max_megapixels_other = 100.0;
+  return policy;
+}
+
+std::optional<UploadRefusal> refuse_upload(std::string_view bytes, const std::string& name,
+                                           const io::AdmissionPolicy& policy) {
+  auto admitted = io::admit_image(as_bytes(bytes), name, policy);
+  const auto* error = std::get_if<io::LoadError>(&admitted);
+  if (!error) return std::nullopt;
+  return UploadRefusal{status_of(error->kind), error_code(error->kind), error->message + "."};
 }
 
 std::string display_name(std::string_view client_name) {
