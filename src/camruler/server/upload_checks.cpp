@@ -10,7 +10,9 @@ std::span<const uint8_t> as_bytes(std::string_view s) {
   return {reinterpret_cast<const uint8_t*>(s.data()), s.size()};
 }
 
-const char* error_code(io::LoadErrorKind kind) {
+}  // namespace
+
+const char* upload_error_code(io::LoadErrorKind kind) {
   switch (kind) {
     case io::LoadErrorKind::kEmpty:
       return "empty_upload";
@@ -25,13 +27,11 @@ const char* error_code(io::LoadErrorKind kind) {
   return "unsupported_media_type";
 }
 
-int status_of(io::LoadErrorKind kind) {
+int upload_error_status(io::LoadErrorKind kind) {
   if (kind == io::LoadErrorKind::kTooLarge) return 413;
   if (kind == io::LoadErrorKind::kNotAnImage) return 415;
   return 400;
 }
-
-}  // namespace
 
 std::optional<std::string> sniff_image_type(std::string_view bytes, io::ImageFormatSet accepted) {
   auto format = io::sniff_image_format(as_bytes(bytes));
@@ -52,7 +52,8 @@ std::optional<UploadRefusal> refuse_upload(std::string_view bytes, const std::st
   auto admitted = io::admit_image(as_bytes(bytes), name, policy);
   const auto* error = std::get_if<io::LoadError>(&admitted);
   if (!error) return std::nullopt;
-  return UploadRefusal{status_of(error->kind), error_code(error->kind), error->message + "."};
+  return UploadRefusal{upload_error_status(error->kind), upload_error_code(error->kind),
+                       error->message + "."};
 }
 
 std::string display_name(std::string_view client_name) {

@@ -29,6 +29,11 @@ struct UploadRefusal {
   std::string message;
 };
 
+// The reply for an image that cannot be loaded, by kind: the API's error code and HTTP status
+// (docs/WEB_API.md), the same wherever the failure is found.
+const char* upload_error_code(io::LoadErrorKind kind);
+int upload_error_status(io::LoadErrorKind kind);
+
 // What the server defaults to: photo formats only, and the decoded-size limit of the services.
 io::AdmissionPolicy default_upload_policy();
 
