@@ -3,10 +3,9 @@
 #include "exit_codes.h"
 
 #include "camruler/detect/yolo_detector.h"
-#include "camruler/io/exif_focal.h"
-#include "camruler/io/image_loader.h"
 #include "camruler/io/measure_json.h"
 #include "camruler/io/measure_outputs.h"
+#include "camruler/io/measure_photo.h"
 #include "camruler/measure/measure_pipeline.h"
 
 #include <opencv2/core/utility.hpp>
@@ -148,26 +147,24 @@ RunFn setup_measure(CLI::App& sub) {
                 << "': use plane or bbox.\n";
       return kExitUsage;
     }
-    if (!(args->min_confidence >= 0 && args->min_confidence <= 1)) {
-      std::cerr << "camruler measure: --min-confidence must be between 0 and 1.\n";
-      return kExitUsage;
-    }
     if (args->jobs < 1 || args->jobs > 256) {
       std::cerr << "camruler measure: --jobs must be between 1 and 256.\n";
       return kExitUsage;
     }
-    if (args->object_height_mm < 0 || args->object_height_mm > 2000 || args->focal_px < 0) {
-      std::cerr
-          << "camruler measure: --object-height must be 0..2000 mm and --focal-px positive.\n";
-      return kExitUsage;
-    }
-    measure::MeasureOptions options;
+    io::MeasurePhotoOptions photo;
+    photo.full_resolution = args->full_resolution;
+    photo.keep_image = !args->annotate_path.empty();
+    measure::MeasureOptions& options = photo.measure;
     options.reference = *ref;
     options.method =
         args->method == "bbox" ? measure::MeasureMethod::kBbox : measure::MeasureMethod::kPlane;
     options.min_confidence = args->min_confidence;
-    if (args->object_height_mm > 0) options.object_height_mm = args->object_height_mm;
-    if (args->focal_px > 0) options.focal_px = args->focal_px;
+    if (args->object_height_mm != 0) options.object_height_mm = args->object_height_mm;
+    if (args->focal_px != 0) options.focal_px = args->focal_px;
+    if (std::string invalid = options.validate(); !invalid.empty()) {
+      std::cerr << "camruler measure: " << invalid << ".\n";
+      return kExitUsage;
+    }
 
     const bool use_model =
         args->detector == "yolo" || (args->detector == "auto" && !args->model_path.empty());
@@ -207,42 +204,24 @@ RunFn setup_measure(CLI::App& sub) {
     const int jobs = int(std::min<size_t>(args->jobs, n));
     if (jobs > 1) cv::setNumThreads(1);  // parallel over images instead of inside each
     auto worker = [&](int slot) {
-      measure::MeasureOptions local = options;
-      if (!detectors.empty()) local.detector = detectors[slot].get();
+      io::MeasurePhotoOptions local = photo;
+      if (!detectors.empty()) local.measure.detector = detectors[slot].get();
       for (size_t i; (i = next++) < n;) {
         Outcome& out = outcomes[i];
-        io::LoadOptions load_options;
-        if (!args->full_resolution) load_options.reduce_above_megapixels = 8.0;
-        auto loaded = io::load_image_reduced(args->images[i], load_options);
-        if (auto* e = std::get_if<io::LoadError>(&loaded)) {
-          out.exit_code = e->kind == io::LoadErrorKind::kNotFound ? kExitInput : kExitInput;
+        auto measured = io::measure_photo_file(args->images[i], local);
+        if (auto* e = std::get_if<io::LoadError>(&measured)) {
+          out.exit_code = kExitInput;
           out.error = e->message;
         } else {
-          io::LoadedImage& li = std::get<io::LoadedImage>(loaded);
-          cv::Mat& image = li.bgr;
-          measure::MeasureOptions per_image = local;
-          std::optional<io::ExifFocal> exif;
-          if (per_image.object_height_mm && !per_image.focal_px) {
-            exif = io::exif_focal_from_file(args->images[i], li.original_size);
-            if (exif) per_image.focal_px = exif->focal_px / li.reduction;
-          }
-          out.report = measure::measure_image(image, per_image);
-          if (exif)
-            out.report.notes.push_back(io::exif_focal_note(*exif) + " (--focal-px overrides)");
-          measure::scale_report_pixels(out.report, li.reduction, li.original_size);
+          io::PhotoMeasurement& m = std::get<io::PhotoMeasurement>(measured);
+          out.report = std::move(m.report);
           out.exit_code = exit_code_for(out.report.failure);
           if (!out.report.ok()) out.error = args->images[i] + ": " + out.report.message;
-          if (li.reduction != 1)
-            out.report.notes.push_back(
-                "measured on the photo decoded at half size (over 8 megapixels); "
-                "--full-resolution uses every pixel");
-          if (!args->annotate_path.empty()) {
-            // Outlines are in original pixels: draw on an image of that size.
-            if (li.reduction != 1)
-              cv::resize(image, out.image, li.original_size, 0, 0, cv::INTER_LINEAR);
-            else
-              out.image = std::move(image);
-          }
+          // Outlines are in the photo's pixels: draw on an image of that size.
+          if (m.reduction != 1 && !m.image.empty())
+            cv::resize(m.image, out.image, m.original_size, 0, 0, cv::INTER_LINEAR);
+          else
+            out.image = std::move(m.image);
         }
         const size_t d = ++done;
         if (show_progress) {

@@ -10,7 +10,12 @@
 #include <gtest/gtest.h>
 #include <httplib.h>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
+#include <unistd.h>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <future>
 
 namespace camruler::server {
@@ -93,19 +98,34 @@ TEST_F(MeasureApiTest, AGeneratedSceneIsMeasuredWithinTolerance) {
   }
 }
 
+// A photo over 8 megapixels, as phones take them: the server decodes it as the CLI does (half
+// size), so the page and `camruler measure --json` give the same confidence and sizes, byte for
+// byte.
 TEST_F(MeasureApiTest, TheJsonIsExactlyWhatTheCliWrites) {
   start();
   const Scene& s = scene(102);
-  auto res = post(s.jpeg, {{"units", "cm"}, {"reference", "a4"}}, "dir/photo.jpg");
+  cv::Mat small = cv::imdecode(std::vector<uchar>(s.jpeg.begin(), s.jpeg.end()), cv::IMREAD_COLOR);
+  cv::Mat large;
+  cv::resize(small, large, cv::Size(), 3, 3, cv::INTER_CUBIC);  // 3600 x 2700, 9.7 megapixels
+  std::vector<uchar> bytes;
+  cv::imencode(".jpg", large, bytes, {cv::IMWRITE_JPEG_QUALITY, 90});
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("camruler_api_cli_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "photo.jpg", std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+  const std::string cmd = "cd '" + dir.string() +
+                          "' && '" CAMRULER_BINARY
+                          "' measure photo.jpg -u cm --json out.json >/dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ifstream cli_file(dir / "out.json");
+  const json cli = json::parse(cli_file);
+  std::filesystem::remove_all(dir);
+
+  auto res = post(std::string(bytes.begin(), bytes.end()), {{"units", "cm"}}, "photo.jpg");
   ASSERT_TRUE(res);
-  ASSERT_EQ(res->status, 200);
-  auto decoded = io::decode_image(std::vector<uint8_t>(s.jpeg.begin(), s.jpeg.end()), "photo.jpg");
-  ASSERT_TRUE(std::holds_alternative<cv::Mat>(decoded));
-  const measure::MeasureOptions defaults;  // A4, plane: what the server uses with no fields
-  const json direct =
-      io::measure_report_to_json(measure::measure_image(std::get<cv::Mat>(decoded), defaults),
-                                 LengthUnit::kCentimetre, "photo.jpg");
-  EXPECT_EQ(json::parse(res->body), direct);
+  ASSERT_EQ(res->status, 200) << res->body.substr(0, 300);
+  EXPECT_EQ(json::parse(res->body), cli);
 }
 
 // A coin instead of a sheet: the page's "Coin or disc" choice sends reference=disc:D. The reply

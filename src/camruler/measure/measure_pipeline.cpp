@@ -69,7 +69,27 @@ double size_uncertainty(const ObjectMeasurement& o, const SheetDetection& sheet,
   return std::sqrt(edge * edge + scale * scale);
 }
 
+// GrabCut and k-means draw from OpenCV's per-thread generator, whose state depends on what that
+// thread measured before: one fixed state per measurement (restored after it) gives the same
+// answer in any thread, in any order, with any number of jobs.
+class FixedRandomState {
+ public:
+  FixedRandomState() : saved_(cv::theRNG().state) { cv::theRNG().state = kState; }
+  ~FixedRandomState() { cv::theRNG().state = saved_; }
+  FixedRandomState(const FixedRandomState&) = delete;
+  FixedRandomState& operator=(const FixedRandomState&) = delete;
+
+ private:
+  static constexpr uint64_t kState = 0xffffffffu;  // OpenCV's own initial state
+  uint64_t saved_;
+};
+
 }  // namespace
+
+void scale_option_pixels(MeasureOptions& options, double factor) {
+  if (factor == 1.0) return;
+  (void)options;
+}
 
 void scale_report_pixels(MeasureReport& report, double factor, cv::Size original_size) {
   report.image_size = original_size;
@@ -94,11 +114,24 @@ void scale_report_pixels(MeasureReport& report, double factor, cv::Size original
   }
 }
 
+std::string MeasureOptions::validate() const {
+  if (!(min_confidence >= 0 && min_confidence <= 1))
+    return "the confidence gate must be between 0 and 1";
+  if (object_height_mm && !(*object_height_mm > 0 && *object_height_mm <= kMaxObjectHeightMm))
+    return "the object height must be between 0 and 2000 mm";
+  if (focal_px && !(*focal_px > 0 && std::isfinite(*focal_px)))
+    return "the focal length in pixels must be positive";
+  if (!(min_object_area_mm2 >= 0 && std::isfinite(min_object_area_mm2)))
+    return "the smallest object area must be zero or more";
+  return "";
+}
+
 const char* method_name(MeasureMethod method) {
   return method == MeasureMethod::kBbox ? "bbox" : "plane";
 }
 
 MeasureReport measure_image(const cv::Mat& bgr, const MeasureOptions& options) {
+  const FixedRandomState fixed_random_state;
   MeasureReport report;
   report.method = options.method;
   report.reference = options.reference;
@@ -106,6 +139,11 @@ MeasureReport measure_image(const cv::Mat& bgr, const MeasureOptions& options) {
   if (bgr.empty() || bgr.type() != CV_8UC3) {
     report.failure = MeasureFailure::kInvalidOptions;
     report.message = "the image is empty or not a 3-channel colour image";
+    return report;
+  }
+  if (std::string invalid = options.validate(); !invalid.empty()) {
+    report.failure = MeasureFailure::kInvalidOptions;
+    report.message = std::move(invalid);
     return report;
   }
   if (options.reference.is_disc()) return measure_with_disc(bgr, options);  // scale only

@@ -40,7 +40,13 @@ struct MeasureOptions {
   // model may find the sheet; nullptr: model-free segmentation.
   detect::Detector* detector = nullptr;
   std::vector<std::string> reference_class_names{"A4_Sheet", "a4", "a4_sheet", "sheet", "paper"};
+
+  // The one check of every range above, shared by the CLI and the server: "" when the options
+  // are usable, else one sentence naming the option and its range.
+  std::string validate() const;
 };
+
+inline constexpr double kMaxObjectHeightMm = 2000.0;  // taller is not an object on a table
 
 struct ObjectMeasurement {
   int id = 0;                                 // 1-based, in reading order
@@ -82,6 +88,10 @@ struct MeasureReport {
 };
 
 MeasureReport measure_image(const cv::Mat& bgr, const MeasureOptions& options);
+
+// Re-expresses the pixel positions in `options` (given in the photo's pixels) for the photo
+// decoded at `factor` times its size (0.5 for a half-size decode).
+void scale_option_pixels(MeasureOptions& options, double factor);
 
 // Re-expresses a report made on an image decoded at 1/`factor` size in the original image's
 // pixels (corners, homography, contours, boxes, centres, image size). Millimetres are unchanged.

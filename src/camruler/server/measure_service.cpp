@@ -1,10 +1,10 @@
 #include "camruler/server/measure_service.h"
 
 #include "camruler/core/reference_spec.h"
-#include "camruler/detect/detector.h"
-#include "camruler/io/exif_focal.h"
+#include "camruler/detect/serialized_detector.h"
 #include "camruler/io/image_loader.h"
 #include "camruler/io/measure_json.h"
+#include "camruler/io/measure_photo.h"
 
 #include <charconv>
 #include <cmath>
@@ -25,21 +25,6 @@ std::optional<double> parse_number(const std::string& text) {
 ApiReply bad_field(const std::string& field, const std::string& why) {
   return api_error(400, "bad_field", "The field '" + field + "' " + why);
 }
-
-// Serialises calls into a detector shared by the worker threads.
-class SerializedDetector final : public detect::Detector {
- public:
-  explicit SerializedDetector(detect::Detector& inner) : inner_(inner) {}
-  std::vector<detect::Detection> detect(const cv::Mat& bgr) override {
-    std::lock_guard lock(mutex_);
-    return inner_.detect(bgr);
-  }
-  const std::vector<std::string>& class_names() const override { return inner_.class_names(); }
-
- private:
-  detect::Detector& inner_;
-  std::mutex mutex_;
-};
 
 int load_error_status(io::LoadErrorKind kind) {
   switch (kind) {
@@ -98,18 +83,25 @@ std::variant<MeasureRequest, ApiReply> parse_measure_fields(
     } else if (key == "object_height_mm") {
       if (value.empty()) continue;  // the page's empty box: no height correction
       auto height = parse_number(value);
-      if (!height || *height <= 0 || *height > 2000)
-        return bad_field(key, "must be a height in mm between 0 and 2000.");
+      if (!height) return bad_field(key, "must be a number (mm).");
       request.options.object_height_mm = *height;
+      if (auto invalid = request.options.validate(); !invalid.empty())
+        return bad_field(key, "is out of range: " + invalid + ".");
     } else if (key == "min_confidence") {
       auto gate = parse_number(value);
-      if (!gate || *gate < 0 || *gate > 1) return bad_field(key, "must be between 0 and 1.");
+      if (!gate) return bad_field(key, "must be a number between 0 and 1.");
       request.options.min_confidence = *gate;
+      if (auto invalid = request.options.validate(); !invalid.empty())
+        return bad_field(key, "is out of range: " + invalid + ".");
+    } else if (key == "full_resolution") {
+      if (value != "0" && value != "1" && value != "true" && value != "false")
+        return bad_field(key, "must be 0 or 1.");
+      request.full_resolution = value == "1" || value == "true";
     } else {
       return api_error(400, "bad_field",
                        "Unknown field '" + key +
                            "'; accepted: image, reference, units, method, detector, "
-                           "object_height_mm, min_confidence.");
+                           "object_height_mm, min_confidence, full_resolution.");
     }
   }
   if (detector_choice == "model" && !have_detector)
@@ -144,31 +136,23 @@ std::string measure_failure_hint(measure::MeasureFailure failure) {
 
 UploadHandler make_measure_handler(MeasureServiceOptions options) {
   std::shared_ptr<detect::Detector> shared;
-  if (options.detector) shared = std::make_shared<SerializedDetector>(*options.detector);
+  if (options.detector) shared = std::make_shared<detect::SerializedDetector>(*options.detector);
   return [options, shared](const Upload& upload) -> ApiReply {
     auto parsed = parse_measure_fields(upload.fields, shared != nullptr);
     if (auto* reply = std::get_if<ApiReply>(&parsed)) return *reply;
     MeasureRequest request = std::get<MeasureRequest>(std::move(parsed));
     if (request.use_detector) request.options.detector = shared.get();
 
-    io::LoadOptions load;
-    load.max_megapixels = options.max_megapixels;
-    auto decoded = io::decode_image(std::vector<uint8_t>(upload.bytes.begin(), upload.bytes.end()),
-                                    upload.name, load);
-    if (auto* error = std::get_if<io::LoadError>(&decoded))
+    io::MeasurePhotoOptions photo;
+    photo.measure = request.options;
+    photo.full_resolution = request.full_resolution;
+    photo.max_megapixels = options.max_megapixels;
+    auto measured = io::measure_photo(
+        std::vector<uint8_t>(upload.bytes.begin(), upload.bytes.end()), upload.name, photo);
+    if (auto* error = std::get_if<io::LoadError>(&measured))
       return api_error(load_error_status(error->kind), load_error_code(error->kind),
                        error->message);
-
-    const cv::Mat& image = std::get<cv::Mat>(decoded);
-    std::optional<io::ExifFocal> exif;
-    if (request.options.object_height_mm && !request.options.focal_px) {
-      exif = io::exif_focal_from_bytes(
-          {reinterpret_cast<const uint8_t*>(upload.bytes.data()), upload.bytes.size()},
-          image.size());
-      if (exif) request.options.focal_px = exif->focal_px;
-    }
-    measure::MeasureReport report = measure::measure_image(image, request.options);
-    if (exif) report.notes.push_back(io::exif_focal_note(*exif));
+    const measure::MeasureReport& report = std::get<io::PhotoMeasurement>(measured).report;
     ApiReply reply{200, io::measure_report_to_json(report, request.unit, upload.name)};
     if (!report.ok()) {
       reply.status = report.failure == measure::MeasureFailure::kInvalidOptions ? 400 : 422;

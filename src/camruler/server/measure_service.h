@@ -1,6 +1,6 @@
 // POST /api/measure: the form fields of docs/WEB_API.md turned into MeasureOptions, the photo
-// decoded with the loader's checks, measure_image() run, and its report serialised exactly as
-// `camruler measure --json` does (schema camruler.measure/1), plus a hint when no reference was
+// measured by io::measure_photo (the same decode as the CLI's), and its report serialised exactly
+// as `camruler measure --json` does (schema camruler.measure/1), plus a hint when no reference was
 // found.
 //
 //   ServerHandlers handlers{.measure = make_measure_handler({.detector = yolo.get()})};
@@ -31,11 +31,12 @@ struct MeasureRequest {
   measure::MeasureOptions options;
   LengthUnit unit = LengthUnit::kMillimetre;
   bool use_detector = false;
+  bool full_resolution = false;  // decode a photo over 8 megapixels at full size
 };
 
 // Fields: reference (a4, letter, card, WxH, disc:D), units (mm, cm, in), method (plane, bbox),
-// detector (auto, none, model), object_height_mm, min_confidence. Unknown or bad fields give a
-// 400 reply naming the field.
+// detector (auto, none, model), object_height_mm, min_confidence, full_resolution (0 or 1). Unknown
+// or bad fields give a 400 reply naming the field.
 std::variant<MeasureRequest, ApiReply> parse_measure_fields(
     const std::map<std::string, std::string>& fields, bool have_detector);
 
