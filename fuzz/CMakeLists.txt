@@ -1,0 +1,33 @@
+# libFuzzer harnesses (clang only; scripts/fuzz.sh configures build-fuzz and runs them). Each
+# harness compiles just the sources it exercises, instrumented for coverage with AddressSanitizer
+# and UndefinedBehaviorSanitizer, so a fuzz build does not rebuild the whole library.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "CAMRULER_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+endif()
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FUZZ_CODECS REQUIRED IMPORTED_TARGET libjpeg libpng libwebp libtiff-4>=4.5 libexif)
+# onnx_proto and protobuf come from src/camruler/detect (imported globally there).
+
+set(src ${PROJECT_SOURCE_DIR}/src/camruler)
+function(camruler_fuzzer name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(fuzz_${name} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${name}.cpp ${ARG_SOURCES})
+  target_include_directories(fuzz_${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_compile_features(fuzz_${name} PRIVATE cxx_std_20)
+  target_compile_options(fuzz_${name} PRIVATE -g -O1 -fsanitize=fuzzer,address,undefined
+                                              -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_${name} PRIVATE ${ARG_LIBS})
+endfunction()
+
+camruler_fuzzer(image_loader
+  SOURCES ${src}/io/image_loader.cpp ${src}/io/image_admission.cpp ${src}/io/image_format.cpp
+          ${src}/io/jpeg_decoder.cpp ${src}/io/exif_orientation.cpp
+  LIBS opencv_imgcodecs opencv_core PkgConfig::FUZZ_CODECS)
+camruler_fuzzer(mot_reader SOURCES ${src}/io/mot_io.cpp LIBS opencv_core)
+camruler_fuzzer(stereo_calibration SOURCES ${src}/io/stereo_calibration_io.cpp LIBS opencv_core)
+camruler_fuzzer(plane_calibration SOURCES ${src}/io/plane_calibration_io.cpp LIBS opencv_core)
+camruler_fuzzer(yolo_graph SOURCES ${src}/detect/yolo_graph.cpp
+  LIBS onnx_proto protobuf::libprotobuf opencv_core)
+camruler_fuzzer(tracker_config SOURCES ${src}/track/tracker_config.cpp LIBS opencv_core)
+camruler_fuzzer(reference_spec SOURCES ${src}/core/reference_spec.cpp ${src}/core/units.cpp)
