@@ -2,6 +2,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <vector>
 
 namespace camruler::measure {
@@ -10,6 +11,42 @@ cv::Mat shadow_like_pixels(const cv::Mat& luma_ratio, const cv::Mat& chroma,
                            const CastShadowOptions& options) {
   return (luma_ratio >= options.min_luma_ratio) & (luma_ratio <= options.max_luma_ratio) &
          (chroma <= options.max_chroma);
+}
+
+namespace {
+
+cv::Vec3f chroma_shift(const cv::Vec3b& p, const cv::Vec3f& q) {
+  const cv::Vec3f r(p[0] / q[0], p[1] / q[1], p[2] / q[2]);
+  const float luma = 0.114f * r[0] + 0.587f * r[1] + 0.299f * r[2];
+  const cv::Vec3f l(luma, luma, luma);
+  return (r - l) / std::max(luma, 0.05f);
+}
+
+}  // namespace
+
+cv::Mat coloured_like(const cv::Mat& bgr_u8, const cv::Mat& paper, const cv::Mat& core) {
+  cv::Mat out = cv::Mat::zeros(bgr_u8.size(), CV_8U);
+  cv::Vec3d mean(0, 0, 0);
+  int n = 0;
+  for (int y = 0; y < core.rows; ++y)
+    for (int x = 0; x < core.cols; ++x)
+      if (core.at<uchar>(y, x)) {
+        mean += cv::Vec3d(chroma_shift(bgr_u8.at<cv::Vec3b>(y, x), paper.at<cv::Vec3f>(y, x)));
+        ++n;
+      }
+  if (n == 0) return out;
+  mean /= n;
+  const double length2 = mean.dot(mean);
+  if (length2 < 0.1 * 0.1) return out;
+  const cv::Vec3f direction(mean / length2);
+  for (int y = 0; y < out.rows; ++y) {
+    const cv::Vec3b* p = bgr_u8.ptr<cv::Vec3b>(y);
+    const cv::Vec3f* q = paper.ptr<cv::Vec3f>(y);
+    uchar* o = out.ptr<uchar>(y);
+    for (int x = 0; x < out.cols; ++x)
+      o[x] = chroma_shift(p[x], q[x]).dot(direction) >= 0.5f ? 255 : 0;
+  }
+  return out;
 }
 
 cv::Mat with_holes_filled(const cv::Mat& mask) {
@@ -32,8 +69,20 @@ cv::Mat without_cast_shadow(const cv::Mat& region, const cv::Mat& shadow_like,
     return region.clone();
   // The own part's convex hull: shadows fall outside an object's outline, while grey prints
   // and shadow-coloured bands between its coloured parts lie inside it.
+  // Specks of colour in the shadow (noise, its tinted rim) would widen the hull: only pieces of
+  // a real share of the own part count.
+  cv::Mat labels, stats, centroids;
+  const int count = cv::connectedComponentsWithStats(own, labels, stats, centroids, 8, CV_32S);
+  int largest = 0;
+  for (int label = 1; label < count; ++label)
+    largest = std::max(largest, stats.at<int>(label, cv::CC_STAT_AREA));
   std::vector<cv::Point> points;
-  cv::findNonZero(own, points);
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    for (int x = 0; x < labels.cols; ++x)
+      if (l[x] > 0 && stats.at<int>(l[x], cv::CC_STAT_AREA) * 20 >= largest)
+        points.emplace_back(x, y);
+  }
   std::vector<cv::Point> hull;
   cv::convexHull(points, hull);
   cv::Mat kept = cv::Mat::zeros(region.size(), CV_8U);

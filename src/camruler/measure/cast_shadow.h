@@ -22,6 +22,12 @@ struct CastShadowOptions {
 cv::Mat shadow_like_pixels(const cv::Mat& luma_ratio, const cv::Mat& chroma,
                            const CastShadowOptions& options);
 
+// Pixels whose colour shift from paper points the way the mean shift over `core` does, at least
+// half as far (CV_8U, 255): the object's own colour, also where it is shaded. A shadow's tint
+// (the blue of skylight) points elsewhere unless the object is of that colour itself. All zero
+// when the core is too grey to have a direction.
+cv::Mat coloured_like(const cv::Mat& bgr_u8, const cv::Mat& paper_bgr_f32, const cv::Mat& core);
+
 // `region` (CV_8U) without the shadow-like pixels outside its own part's convex hull (prints and
 // dark bands inside the outline stay). The region is returned unchanged when its own part is too
 // small to tell the object from its shadow.

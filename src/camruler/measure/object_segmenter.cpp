@@ -136,15 +136,15 @@ cv::Mat growth_cone(const cv::Mat& component, const cv::Rect& inner) {
 // Grows an object crossing the sheet's edge onto the table: GrabCut seeded with its part on the
 // paper as foreground, the bare paper and the table away from where it crosses as background.
 cv::Mat grow_onto_table(const cv::Mat& rect, const cv::Mat& component, const cv::Mat& on_sheet,
-                        const cv::Mat& object_mask, const cv::Rect& inner, const cv::Rect& box,
-                        int pad) {
+                        const cv::Rect& inner, const cv::Rect& box, int pad) {
   const cv::Mat k3 = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(3, 3));
   const cv::Rect roi =
       cv::Rect(box.x - pad, box.y - pad, box.width + 2 * pad, box.height + 2 * pad) &
       cv::Rect(cv::Point(0, 0), rect.size());
   const cv::Mat cone = growth_cone(component, inner);
   cv::Mat gc(roi.size(), CV_8U, cv::Scalar(cv::GC_PR_BGD));
-  gc.setTo(cv::GC_BGD, on_sheet(roi) & ~object_mask(roi));
+  // On the paper the colour analysis has decided (shadows already cut): only the table is open.
+  gc.setTo(cv::GC_BGD, on_sheet(roi) & ~component(roi));
   gc.setTo(cv::GC_BGD, ~on_sheet(roi) & ~cone(roi));
   cv::Mat seed;
   cv::erode(component(roi), seed, k3);
@@ -223,6 +223,56 @@ struct CoarseScene {
   cv::Rect inner;
 };
 
+// The regions an outline encloses, sorted: `own` are not mostly shadow-coloured; a mostly
+// shadow-coloured region is a sharp cast shadow (or a grey object) when it touches `objects`
+// (`shadow`: it stays shadow-like, so that it is cut off the object it touches), a grey object
+// when it is large on its own (`own`), and otherwise the speckle of a soft shadow (dropped).
+struct EnclosedRegions {
+  cv::Mat own, shadow;
+};
+
+EnclosedRegions sort_enclosed(const cv::Mat& enclosed, const cv::Mat& shadow_like,
+                              const cv::Mat& objects, double large_area_px) {
+  cv::Mat labels, stats, centroids;
+  const int count = cv::connectedComponentsWithStats(enclosed, labels, stats, centroids, 8, CV_32S);
+  cv::Mat near_objects;
+  cv::dilate(objects, near_objects, cv::Mat());
+  std::vector<int> shadowed(size_t(count), 0);
+  std::vector<bool> touches(size_t(count), false);
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    const uchar* s = shadow_like.ptr<uchar>(y);
+    const uchar* n = near_objects.ptr<uchar>(y);
+    for (int x = 0; x < labels.cols; ++x) {
+      if (l[x] == 0) continue;
+      if (s[x]) ++shadowed[size_t(l[x])];
+      if (n[x]) touches[size_t(l[x])] = true;
+    }
+  }
+  enum Kind : uchar { kDrop = 0, kOwn = 1, kShadow = 2 };
+  std::vector<uchar> kind(size_t(count), kDrop);
+  for (int label = 1; label < count; ++label) {
+    const int area = stats.at<int>(label, cv::CC_STAT_AREA);
+    if (shadowed[size_t(label)] < 0.6 * area)
+      kind[size_t(label)] = kOwn;
+    else if (touches[size_t(label)])
+      kind[size_t(label)] = kShadow;
+    else if (area >= large_area_px)
+      kind[size_t(label)] = kOwn;
+  }
+  EnclosedRegions out{cv::Mat::zeros(enclosed.size(), CV_8U),
+                      cv::Mat::zeros(enclosed.size(), CV_8U)};
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    for (int x = 0; x < labels.cols; ++x) {
+      const uchar k = kind[size_t(l[x])];
+      if (k == kOwn) out.own.at<uchar>(y, x) = 255;
+      if (k == kShadow) out.shadow.at<uchar>(y, x) = 255;
+    }
+  }
+  return out;
+}
+
 // Objects that differ from paper in colour, and pale ones enclosed by an outline. Pixels inside
 // an outline are never shadow: `scene.shadow_like` loses them.
 cv::Mat coarse_objects(const cv::Mat& bgr, const PlaneHomography& sheet_from_image,
@@ -243,9 +293,12 @@ cv::Mat coarse_objects(const cv::Mat& bgr, const PlaneHomography& sheet_from_ima
         regions_enclosed_by_edges(luma_ratio(edge_rect, paper), on_sheet, edge_grid->px_per_mm, eo);
     cv::Mat enclosed_coarse;
     cv::resize(enclosed, enclosed_coarse, scene.grid.size, 0, 0, cv::INTER_AREA);
-    const cv::Mat inside_outline = (enclosed_coarse > 127) & scene.on_sheet;
-    colour |= inside_outline;
-    scene.shadow_like &= ~inside_outline;
+    const double ppm = scene.grid.px_per_mm;
+    const EnclosedRegions regions =
+        sort_enclosed((enclosed_coarse > 127) & scene.on_sheet, scene.shadow_like, colour,
+                      10 * options.min_object_area_mm2 * ppm * ppm);
+    colour |= regions.own | regions.shadow;
+    scene.shadow_like &= ~regions.own;
   }
   cv::morphologyEx(colour, colour, cv::MORPH_CLOSE, k3);
   return colour;
@@ -293,14 +346,18 @@ std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,
                              sheet_rect_px.br() - cv::Point(2, 2));
   for (int label = 1; label < count; ++label) {
     if (stats.at<int>(label, cv::CC_STAT_AREA) < min_area_px) continue;
-    const cv::Rect box(
-        stats.at<int>(label, cv::CC_STAT_LEFT), stats.at<int>(label, cv::CC_STAT_TOP),
-        stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT));
     // Nested regions (prints, a photo, a white strip inside a coloured outline) are one object.
     cv::Mat component = with_holes_filled(labels == label);
     // Cast shadows belong to no object.
-    component = without_cast_shadow(component, scene.shadow_like, {});
+    {
+      cv::Mat inner_part;
+      cv::erode(component, inner_part,
+                cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
+      const cv::Mat own_colour = coloured_like(scene.rect, paper, inner_part);
+      component = without_cast_shadow(component, scene.shadow_like & ~own_colour, {});
+    }
     if (cv::countNonZero(component) < min_area_px) continue;
+    const cv::Rect box = cv::boundingRect(component);
     SegmentedObject object;
     object.overhangs_sheet = (box & sheet_inner) != box;
     // A thin sliver along the sheet's edge is the table showing through a misfit, not an object.
@@ -308,8 +365,8 @@ std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,
 
     cv::Mat full_component = component;
     if (object.overhangs_sheet)
-      full_component = grow_onto_table(scene.rect, component, on_sheet, object_mask, sheet_inner,
-                                       box, int(m * c_ppm));
+      full_component =
+          grow_onto_table(scene.rect, component, on_sheet, sheet_inner, box, int(m * c_ppm));
     object.shadow_fraction =
         shadow_fraction(full_component, diff, on_sheet, options.object_threshold);
 
@@ -392,6 +449,10 @@ std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,
         cv::dilate(coloured, coloured, k3, cv::Point(-1, -1), 2);
         fine_mask &= coloured;
       }
+      // The same shadow cut as on the coarse grid, where the edge is placed.
+      const cv::Mat fine_shadow = shadow_like_pixels(1.0f - luma_diff, chroma, {});
+      const cv::Mat own_colour = coloured_like(fine_rect, fine_paper, core);
+      fine_mask = without_cast_shadow(fine_mask, fine_shadow & ~own_colour, {});
       // Inside the outline, everything belongs to the object (a white strip, a photo).
       fine_mask = with_holes_filled(fine_mask);
     }
