@@ -53,6 +53,7 @@ int exit_code_for(measure::MeasureFailure f) {
     case measure::MeasureFailure::kNone:
       return kExitOk;
     case measure::MeasureFailure::kMultipleReferences:
+    case measure::MeasureFailure::kAmbiguousReference:
       return kExitAmbiguous;
     case measure::MeasureFailure::kInvalidOptions:
       return kExitInput;

@@ -116,11 +116,12 @@ TEST(DiscReference, BareTableIsNoReference) {
   EXPECT_EQ(report.failure, MeasureFailure::kNoReference);
 }
 
-TEST(DiscReference, RoundTieTakesTheLeftmost) {
+// A 30 mm disc 60 mm to the left of the 24.26 mm coin: similar in size, so without a position the
+// reference is not guessed; @right takes the coin, @left the other disc.
+TEST(DiscReference, SimilarDiscsNeedAPositionAndThePositionChoosesTheReference) {
   synth::SceneSpec spec = coin_scene(5);
   spec.flat_objects.clear();
   spec.texture_seed = 3;  // a table without a board seam near the second disc
-  // A 30 mm disc 60 mm to the coin's left in the image: project both to find "left".
   const cv::Point2d coin_world = spec.sheets[0].corner_in_world;
   const auto coin_px = *spec.camera.project({coin_world.x, coin_world.y, 0});
   cv::Point2d best;
@@ -142,15 +143,74 @@ TEST(DiscReference, RoundTieTakesTheLeftmost) {
     other.outline_in_world.push_back(best + 15 * cv::Point2d(std::cos(t), std::sin(t)));
   }
   spec.flat_objects.push_back(other);
-  const MeasureReport report = measure_image(synth::render_scene(spec).bgr, coin_options());
-  ASSERT_TRUE(report.ok()) << report.message;
-  EXPECT_LT(report.sheet->disc_center_in_image.x, coin_px.x - 100);
-  ASSERT_EQ(report.objects.size(), 1u);
+  const cv::Mat bgr = synth::render_scene(spec).bgr;
+
+  const MeasureReport unsure = measure_image(bgr, coin_options());
+  EXPECT_EQ(unsure.failure, MeasureFailure::kAmbiguousReference);
+  EXPECT_NE(unsure.message.find("disc:24.26@POSITION"), std::string::npos) << unsure.message;
+  EXPECT_NE(unsure.message.find("@left"), std::string::npos) << unsure.message;
+  EXPECT_EQ(unsure.discs_found.size(), 2u);
+
+  MeasureOptions right = coin_options();
+  right.reference = *parse_reference_spec("disc:24.26@right");
+  const MeasureReport coin = measure_image(bgr, right);
+  ASSERT_TRUE(coin.ok()) << coin.message;
+  EXPECT_NEAR(coin.sheet->disc_center_in_image.x, coin_px.x, 1.0);
+  ASSERT_EQ(coin.objects.size(), 1u);
+  EXPECT_NEAR(coin.objects[0].metrics.length_mm, 30, 0.6);
+
+  MeasureOptions left = coin_options();
+  left.reference = *parse_reference_spec("disc:24.26@left");
+  const MeasureReport wrong = measure_image(bgr, left);
+  ASSERT_TRUE(wrong.ok()) << wrong.message;
+  ASSERT_EQ(wrong.objects.size(), 1u);
   // The coin, measured with the 30 mm disc as the scale: 24.26 / 30 of its size.
-  EXPECT_NEAR(report.objects[0].metrics.length_mm, kCoinMm * kCoinMm / 30, 0.5);
-  EXPECT_TRUE(std::any_of(report.notes.begin(), report.notes.end(), [](const std::string& n) {
-    return n.find("leftmost") != std::string::npos;
-  }));
+  EXPECT_NEAR(wrong.objects[0].metrics.length_mm, kCoinMm * kCoinMm / 30, 0.5);
+
+  MeasureOptions nowhere = coin_options();
+  nowhere.reference = *parse_reference_spec("disc:24.26@3,3");
+  const MeasureReport none = measure_image(bgr, nowhere);
+  EXPECT_EQ(none.failure, MeasureFailure::kNoReference);
+  EXPECT_NE(none.message.find("no disc lies at 3,3"), std::string::npos) << none.message;
+}
+
+// The choice itself, on exact candidates (an 800 x 600 image).
+TEST(ChooseReferenceDisc, PositionsSizesAndTies) {
+  const cv::Size size(800, 600);
+  const std::vector<DiscCandidate> discs{
+      {{100, 100}, 60}, {{700, 120}, 80}, {{400, 500}, 62}, {{110, 450}, 61}};
+  const auto pick = [&](const char* spec) {
+    return choose_reference_disc(discs, *parse_reference_spec(spec), size);
+  };
+  EXPECT_EQ(pick("disc:20@right").index, 1u);
+  EXPECT_EQ(pick("disc:20@bottom").index, 2u);
+  EXPECT_EQ(pick("disc:20@top-left").index, 0u);
+  EXPECT_EQ(pick("disc:20@bottom-left").index, 3u);
+  EXPECT_EQ(pick("disc:20@top-right").index, 1u);
+  EXPECT_EQ(pick("disc:20@largest").index, 1u);
+  EXPECT_EQ(pick("disc:20@405,480").index, 2u);
+  // Two discs 10 px apart in x: @left cannot tell them apart; 60 vs 61 px: nor can @smallest.
+  const DiscChoice left = pick("disc:20@left");
+  EXPECT_FALSE(left.index);
+  EXPECT_EQ(left.failure, MeasureFailure::kAmbiguousReference);
+  EXPECT_NE(left.message.find("@left does not single out one disc"), std::string::npos);
+  EXPECT_FALSE(pick("disc:20@smallest").index);
+  const DiscChoice any = pick("disc:20");
+  EXPECT_EQ(any.failure, MeasureFailure::kAmbiguousReference);
+  EXPECT_NE(any.message.find("4 discs of similar size"), std::string::npos) << any.message;
+  EXPECT_NE(any.message.find("@right or @top-right or @largest (700,120)"), std::string::npos)
+      << any.message;
+  // Positions in messages are in the photo's pixels (here a half-size decode).
+  const DiscChoice half = choose_reference_disc(discs, *parse_reference_spec("disc:20"), size, 2.0);
+  EXPECT_NE(half.message.find("(1400,240)"), std::string::npos) << half.message;
+  // One disc: it; two of clearly different sizes: the leftmost, with a note.
+  EXPECT_EQ(choose_reference_disc({discs[1]}, *parse_reference_spec("disc:20"), size).index, 0u);
+  const DiscChoice apart = choose_reference_disc({{{600, 300}, 50}, {{200, 300}, 200}},
+                                                 *parse_reference_spec("disc:20"), size);
+  EXPECT_EQ(apart.index, 1u);
+  EXPECT_NE(apart.note.find("leftmost"), std::string::npos);
+  EXPECT_EQ(choose_reference_disc({}, *parse_reference_spec("disc:20"), size).failure,
+            MeasureFailure::kNoReference);
 }
 
 TEST(DiscReference, RoundnessScoresSeparateCirclesFromOctagonsAndEllipses) {

@@ -35,6 +35,8 @@ const char* failure_code(measure::MeasureFailure f) {
       return "partial_reference";
     case measure::MeasureFailure::kInvalidOptions:
       return "invalid_input";
+    case measure::MeasureFailure::kAmbiguousReference:
+      return "ambiguous_reference";
   }
   return "error";
 }
@@ -68,6 +70,12 @@ nlohmann::json measure_report_to_json(const measure::MeasureReport& report, Leng
     ref["perspective_corrected"] = !s.is_disc && report.method == measure::MeasureMethod::kPlane;
     if (s.focal_px) ref["focal_px"] = round_to(*s.focal_px, 0.1);
     ref["mm_per_px_at_center"] = round_to(report.mm_per_px_at_center, 1e-5);
+  }
+  if (report.discs_found.size() > 1) {
+    json discs = json::array();
+    for (const auto& [centre, diameter] : report.discs_found)
+      discs.push_back({{"center_px", point(centre)}, {"diameter_px", round_to(diameter, 0.01)}});
+    ref["discs_found"] = discs;
   }
   j["reference"] = ref;
   json objects = json::array();

@@ -179,7 +179,140 @@ std::optional<Blob> refine_blob(const cv::Mat& bgr, const cv::Mat& full_mask,
   return blob;
 }
 
+// How far a disc lies in a direction (larger is further), in the photo's own proportions so that
+// "top-left" means the corner of the photo.
+double reach(const DiscCandidate& d, DiscPosition position, cv::Size size) {
+  const double x = d.center_px.x / size.width, y = d.center_px.y / size.height;
+  switch (position) {
+    case DiscPosition::kLeft:
+      return -x;
+    case DiscPosition::kRight:
+      return x;
+    case DiscPosition::kTop:
+      return -y;
+    case DiscPosition::kBottom:
+      return y;
+    case DiscPosition::kTopLeft:
+      return -x - y;
+    case DiscPosition::kTopRight:
+      return x - y;
+    case DiscPosition::kBottomLeft:
+      return y - x;
+    case DiscPosition::kBottomRight:
+      return x + y;
+    case DiscPosition::kLargest:
+      return d.diameter_px;
+    case DiscPosition::kSmallest:
+      return -d.diameter_px;
+    case DiscPosition::kAny:
+    case DiscPosition::kAtPixel:
+      break;
+  }
+  return 0;
+}
+
+// The disc furthest in `position`, or nullopt when another is about as far: within half a
+// diameter (directions) or 3 % of the diameter (sizes).
+std::optional<size_t> furthest(const std::vector<DiscCandidate>& discs, DiscPosition position,
+                               cv::Size size) {
+  if (discs.empty()) return std::nullopt;
+  std::vector<size_t> order(discs.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return reach(discs[a], position, size) > reach(discs[b], position, size);
+  });
+  if (order.size() == 1) return order[0];
+  const DiscCandidate& best = discs[order[0]];
+  const double gap = reach(best, position, size) - reach(discs[order[1]], position, size);
+  const bool by_size = position == DiscPosition::kLargest || position == DiscPosition::kSmallest;
+  // In photo proportions, half a diameter along x is 0.5 d / width (along y, / height; both for
+  // the diagonals, whose reach adds the two).
+  const double margin = by_size ? 0.03 * best.diameter_px
+                                : 0.5 * best.diameter_px / std::min(size.width, size.height);
+  if (gap < margin) return std::nullopt;
+  return order[0];
+}
+
+std::string pixel_text(const cv::Point2d& p, double scale) {
+  return std::to_string(int(std::lround(p.x * scale))) + "," +
+         std::to_string(int(std::lround(p.y * scale)));
+}
+
+// "@right or @top-right (the disc at 2455,1865), @top (572,682), ...": the words that single out
+// each disc, grouped by disc.
+std::string positions_text(const std::vector<DiscCandidate>& discs, cv::Size size, double scale) {
+  std::vector<std::string> words(discs.size());
+  for (int p = int(DiscPosition::kLeft); p <= int(DiscPosition::kSmallest); ++p) {
+    const auto position = DiscPosition(p);
+    if (const auto i = furthest(discs, position, size))
+      words[*i] += (words[*i].empty() ? "@" : " or @") + std::string(disc_position_name(position));
+  }
+  std::string text;
+  for (size_t i = 0; i < discs.size(); ++i) {
+    if (words[i].empty()) continue;
+    text += (text.empty() ? "" : ", ") + words[i] + (text.empty() ? " (the disc at " : " (") +
+            pixel_text(discs[i].center_px, scale) + ")";
+  }
+  return text;
+}
+
 }  // namespace
+
+DiscChoice choose_reference_disc(const std::vector<DiscCandidate>& discs, const ReferenceSpec& spec,
+                                 cv::Size image_size, double photo_px_per_px) {
+  DiscChoice choice;
+  const std::string diameter = spec.name.substr(0, spec.name.find('@'));
+  const auto fail = [&](MeasureFailure failure, std::string message) {
+    choice.failure = failure;
+    choice.message = std::move(message);
+    return choice;
+  };
+  if (discs.empty())
+    return fail(MeasureFailure::kNoReference,
+                "no disc (coin) found: put it flat on a plain table, fully in view and apart "
+                "from the objects");
+  const std::string choose = "say which one is the reference with " + diameter +
+                             "@POSITION: " + positions_text(discs, image_size, photo_px_per_px) +
+                             ", or @X,Y for the disc at a pixel position";
+  const DiscPosition position = spec.disc_position;
+  if (position == DiscPosition::kAtPixel) {
+    const cv::Point2d at(spec.disc_at_x_px, spec.disc_at_y_px);
+    for (size_t i = 0; i < discs.size(); ++i)
+      if (cv::norm(discs[i].center_px - at) <= 0.625 * discs[i].diameter_px) {
+        choice.index = i;
+        return choice;
+      }
+    return fail(MeasureFailure::kNoReference,
+                "no disc lies at " + pixel_text(at, photo_px_per_px) + "; " + choose);
+  }
+  if (position != DiscPosition::kAny) {
+    choice.index = furthest(discs, position, image_size);
+    if (!choice.index)
+      return fail(MeasureFailure::kAmbiguousReference,
+                  "@" + std::string(disc_position_name(position)) +
+                      " does not single out one disc (two are about as far that way); " + choose);
+    return choice;
+  }
+  if (discs.size() == 1) {
+    choice.index = 0;
+    return choice;
+  }
+  for (size_t i = 0; i < discs.size(); ++i)
+    for (size_t j = i + 1; j < discs.size(); ++j) {
+      const double a = discs[i].diameter_px, b = discs[j].diameter_px;
+      if (std::max(a, b) <= kSimilarDiscRatio * std::min(a, b))
+        return fail(MeasureFailure::kAmbiguousReference,
+                    std::to_string(discs.size()) + " discs of similar size were found; " + choose);
+    }
+  choice.index = 0;
+  for (size_t i = 1; i < discs.size(); ++i)
+    if (discs[i].center_px.x < discs[*choice.index].center_px.x) choice.index = i;
+  choice.note = std::to_string(discs.size()) +
+                " discs of clearly different sizes were found: the leftmost was taken as the "
+                "reference (" +
+                diameter + "@POSITION chooses another)";
+  return choice;
+}
 
 RoundnessScore score_roundness(const std::vector<cv::Point2d>& outline_px) {
   RoundnessScore s;
@@ -243,21 +376,21 @@ MeasureReport measure_with_disc(const cv::Mat& bgr, const MeasureOptions& option
         major <= max_diameter)
       round.push_back(i);
   }
-  if (round.empty()) {
-    report.failure = MeasureFailure::kNoReference;
-    report.message =
-        "no disc (coin) found: put it flat on a plain table, fully in view and apart "
-        "from the objects";
+  std::vector<DiscCandidate> candidates;
+  for (size_t i : round) {
+    const cv::RotatedRect& e = blobs[i].ellipse;
+    candidates.push_back({e.center, std::max(e.size.width, e.size.height)});
+    report.discs_found.emplace_back(candidates.back().center_px, candidates.back().diameter_px);
+  }
+  const DiscChoice choice =
+      choose_reference_disc(candidates, options.reference, bgr.size(), options.photo_px_per_px);
+  if (!choice.index) {
+    report.failure = choice.failure;
+    report.message = choice.message;
     return report;
   }
-  size_t ref = round[0];
-  for (size_t i : round)
-    if (blobs[i].ellipse.center.x < blobs[ref].ellipse.center.x) ref = i;
-  if (round.size() > 1)
-    report.notes.push_back(
-        std::to_string(round.size()) +
-        " round blobs look like the disc: the leftmost was taken as the reference (the "
-        "tutorial's convention); keep the coin leftmost");
+  if (!choice.note.empty()) report.notes.push_back(choice.note);
+  const size_t ref = round[*choice.index];
   const Blob& disc = blobs[ref];
   const double major_px = std::max(disc.ellipse.size.width, disc.ellipse.size.height);
   const double scale = options.reference.short_mm / major_px;  // mm per px

@@ -4,9 +4,9 @@
 // Model-free: foreground blobs are segmented against the table by their colour distance from the
 // image border's dominant colour (Otsu), each blob is refined at full resolution by a threshold
 // halfway between its own colour and the table around it (so blur does not bias its size) with a
-// sub-pixel outline. The reference is the most circular blob (fitted-ellipse residual, area over
-// ellipse area, axis ratio); when several blobs pass the circle gate they tie and the leftmost
-// wins (the tutorial's convention), with a note. Scale = diameter_mm / major axis px, since the
+// sub-pixel outline. The candidates for the reference are the blobs that pass a circle gate
+// (fitted-ellipse residual, area over ellipse area, axis ratio); which of them is the reference is
+// choose_reference_disc()'s decision (below). Scale = diameter_mm / major axis px, since the
 // major axis of a slightly tilted disc is its unforeshortened diameter.
 //
 //   MeasureOptions options;
@@ -18,6 +18,8 @@
 
 #include <opencv2/core.hpp>
 
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace camruler::measure {
@@ -32,6 +34,34 @@ struct RoundnessScore {
 };
 
 RoundnessScore score_roundness(const std::vector<cv::Point2d>& outline_px);
+
+// Discs of which the larger is at most this much wider are "similar": either could be the coin
+// (coins of one currency span about this range), so a guess between them is not made.
+inline constexpr double kSimilarDiscRatio = 1.5;
+
+struct DiscCandidate {
+  cv::Point2d center_px;
+  double diameter_px = 0;
+};
+
+struct DiscChoice {
+  std::optional<size_t> index;  // into the candidates; nullopt: failure and message say why
+  MeasureFailure failure = MeasureFailure::kNone;
+  std::string message;
+  std::string note;  // how the disc was chosen, when there was a choice
+};
+
+// The reference among the discs found, by spec.disc_position:
+// - kAny: the only disc; among several, the leftmost when no two are similar in size (with a
+//   note), else kAmbiguousReference and a message that names the position of each disc
+//   (left, top-right, largest, ..., or X,Y);
+// - a direction or size: the disc furthest that way, unless the next one is about as far (within
+//   half a diameter, or 3 % in size): then kAmbiguousReference, naming other positions;
+// - kAtPixel: the disc under the position (within 1.25 radii of its centre), else kNoReference.
+// Positions in messages are candidate pixels times photo_px_per_px (the photo's own pixels when
+// the image was decoded smaller).
+DiscChoice choose_reference_disc(const std::vector<DiscCandidate>& discs, const ReferenceSpec& spec,
+                                 cv::Size image_size, double photo_px_per_px = 1.0);
 
 // Requires options.reference.is_disc(). report.sheet holds the disc (is_disc, centre, radius,
 // bounding-box corners, a scaling sheet_from_image); objects are in mm in the image's own axes

@@ -87,8 +87,9 @@ class FixedRandomState {
 }  // namespace
 
 void scale_option_pixels(MeasureOptions& options, double factor) {
-  if (factor == 1.0) return;
-  (void)options;
+  options.photo_px_per_px /= factor;
+  options.reference.disc_at_x_px *= factor;
+  options.reference.disc_at_y_px *= factor;
 }
 
 void scale_report_pixels(MeasureReport& report, double factor, cv::Size original_size) {
@@ -105,6 +106,10 @@ void scale_report_pixels(MeasureReport& report, double factor, cv::Size original
     s.disc_radius_px *= factor;
     s.edge_rms_px *= factor;
     if (s.focal_px) *s.focal_px *= factor;
+  }
+  for (auto& [centre, diameter] : report.discs_found) {
+    centre *= factor;
+    diameter *= factor;
   }
   for (auto& o : report.objects) {
     for (auto& p : o.contour_in_image) p *= factor;

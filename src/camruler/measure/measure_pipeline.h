@@ -40,6 +40,9 @@ struct MeasureOptions {
   // model may find the sheet; nullptr: model-free segmentation.
   detect::Detector* detector = nullptr;
   std::vector<std::string> reference_class_names{"A4_Sheet", "a4", "a4_sheet", "sheet", "paper"};
+  // Photo pixels per pixel of the image measured (2 for a half-size decode): positions in
+  // messages are written in the photo's pixels. Set by scale_option_pixels.
+  double photo_px_per_px = 1.0;
 
   // The one check of every range above, shared by the CLI and the server: "" when the options
   // are usable, else one sentence naming the option and its range.
@@ -71,7 +74,8 @@ enum class MeasureFailure {
   kLowConfidence,
   kMultipleReferences,
   kPartialReference,
-  kInvalidOptions
+  kInvalidOptions,
+  kAmbiguousReference,  // several candidates (coins) and nothing says which is the reference
 };
 
 struct MeasureReport {
@@ -82,6 +86,9 @@ struct MeasureReport {
   std::optional<SheetDetection> sheet;  // the reference found (also on low confidence)
   std::vector<ObjectMeasurement> objects;
   std::vector<std::string> notes;  // e.g. "disc reference: scale only"
+  // Disc references: every disc that could be the reference (centre, diameter in px), so that a
+  // user can pick one (ambiguous_reference) by its position.
+  std::vector<std::pair<cv::Point2d, double>> discs_found;
   cv::Size image_size;
   double mm_per_px_at_center = 0;  // local scale at the sheet centre
   bool ok() const { return failure == MeasureFailure::kNone; }

@@ -130,6 +130,9 @@ std::string measure_failure_hint(measure::MeasureFailure failure) {
              "view.";
     case MeasureFailure::kInvalidOptions:
       return "Check the reference, units and method.";
+    case MeasureFailure::kAmbiguousReference:
+      return "Click the coin that is the reference (or give its position after the diameter, "
+             "e.g. disc:24.26@left).";
   }
   return "";
 }
