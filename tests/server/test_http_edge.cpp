@@ -229,6 +229,21 @@ TEST_F(HttpEdgeTest, ConnectionsPerClientAreCapped) {
   EXPECT_EQ(status, 200);
 }
 
+TEST_F(HttpEdgeTest, RequestsBeyondTheMemoryBudgetAreBusy) {
+  ServerOptions options;
+  options.max_buffered_bytes = 4096;
+  start(options);
+  OpenConnection held(port());  // reserves 3000 bytes and sends none of them
+  held.send(upload_head("Content-Length: 3000\r\n\r\n"));
+  // Sent whole: its only possible answer is the refusal.
+  const std::string second =
+      raw(upload_head("Content-Length: 3000\r\n\r\n") + std::string(3000, 'x'));
+  EXPECT_TRUE(has_status(second, 503)) << second;
+  EXPECT_NE(second.find("\"busy\""), std::string::npos) << second;
+  EXPECT_EQ(health_status(), 200);  // no body: fits
+  EXPECT_EQ(handled_, 0);
+}
+
 TEST_F(HttpEdgeTest, ExpectContinueGetsTheGoAheadOnce) {
   start();
   OpenConnection c(port());

@@ -87,7 +87,8 @@ struct HttpEdge::Impl {
     std::string bytes;
     std::size_t head_end = 0;
     std::uint64_t content_length = 0;
-    Clock::time_point deadline, last_byte;
+    std::size_t reserved = 0;  // of max_buffered_bytes: the whole request, from its head on
+    Clock::time_point deadline, last_byte, body_start;
   };
   struct Handback {
     int fd;
@@ -115,7 +116,7 @@ struct HttpEdge::Impl {
   std::deque<ReceivedRequest> ready;
   bool workers_stop = false;
 
-  std::atomic<std::size_t> buffered{0};
+  std::atomic<std::size_t> buffered{0};  // reserved by requests being received or answered
   std::atomic<int> open{0};
 
   // Edge thread only.
@@ -142,6 +143,11 @@ struct HttpEdge::Impl {
   void refuse(Connection& c, const EdgeRefusal& refusal, Clock::time_point now);
   void close_connection(Connection& c);
   int poll_timeout_ms(Clock::time_point now) const;
+  // When `bytes` of c's body are due at the slowest accepted rate.
+  Clock::time_point body_due(const Connection& c, std::size_t bytes) const {
+    const std::chrono::duration<double> at_rate(double(bytes) / options.min_upload_rate);
+    return c.body_start + options.body_grace + std::chrono::duration_cast<Clock::duration>(at_rate);
+  }
   void expire(Connection& c, Clock::time_point now);
   void worker_loop();
   void hand_back(int fd, const std::string& peer_ip);
@@ -151,7 +157,8 @@ void HttpEdge::Impl::close_connection(Connection& c) {
   if (c.fd < 0) return;
   ::close(c.fd);
   c.fd = -1;
-  buffered -= c.bytes.size();
+  buffered -= c.reserved;
+  c.reserved = 0;
   c.bytes.clear();
   if (--per_client[c.peer_ip] <= 0) per_client.erase(c.peer_ip);
   --open;
@@ -165,7 +172,8 @@ void HttpEdge::Impl::refuse(Connection& c, const EdgeRefusal& refusal, Clock::ti
   // The socket's send buffer is empty at this point: a short answer goes out at once or not at all.
   [[maybe_unused]] ssize_t n = ::send(c.fd, response.data(), response.size(), MSG_NOSIGNAL);
   ::shutdown(c.fd, SHUT_WR);
-  buffered -= c.bytes.size();
+  buffered -= c.reserved;
+  c.reserved = 0;
   c.bytes.clear();
   c.bytes.shrink_to_fit();
   c.phase = Phase::kLinger;
@@ -214,9 +222,7 @@ bool HttpEdge::Impl::dispatch_if_complete(Connection& c) {
   const std::uint64_t have = c.bytes.size() - c.head_end;
   if (have < c.content_length) return true;
   // One request per connection: whatever follows its body is not read.
-  const std::size_t extra = std::size_t(have - c.content_length);
-  c.bytes.resize(c.bytes.size() - extra);
-  buffered -= extra;
+  c.bytes.resize(c.head_end + std::size_t(c.content_length));
   ReceivedRequest request{c.fd,        std::move(c.bytes), c.peer_ip,
                           c.peer_port, c.local_ip,         c.local_port};
   c.fd = -1;  // now the worker's (still counted for its client until it comes back)
@@ -246,15 +252,22 @@ bool HttpEdge::Impl::on_head_complete(Connection& c, std::size_t head_end, Clock
     return true;
   }
   std::string rebuilt = rebuild_head(head);
-  buffered += rebuilt.size();
-  buffered -= head_end;
+  // The whole request is reserved at once, so that uploads received side by side can never
+  // fill memory between them and wait for each other.
+  const std::size_t reserve = rebuilt.size() + std::size_t(head.content_length);
+  if (buffered + reserve > options.max_buffered_bytes) {
+    refuse(c, {503, "busy", "The server is receiving other uploads; try again in a few seconds."},
+           now);
+    return true;
+  }
+  buffered += reserve;
+  c.reserved = reserve;
   c.bytes.replace(0, head_end, rebuilt);
   c.head_end = rebuilt.size();
   c.content_length = head.content_length;
   c.phase = Phase::kBody;
-  const double body_s = double(c.content_length) / options.min_upload_rate;
-  c.deadline = now + options.body_grace +
-               std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(body_s));
+  c.body_start = now;
+  c.deadline = body_due(c, std::size_t(c.content_length));
   if (expect && c.bytes.size() == c.head_end && c.content_length > 0) {
     const std::string_view go = "HTTP/1.1 100 Continue\r\n\r\n";
     [[maybe_unused]] ssize_t n = ::send(c.fd, go.data(), go.size(), MSG_NOSIGNAL);
@@ -278,7 +291,6 @@ bool HttpEdge::Impl::on_readable(Connection& c, Clock::time_point now) {
   c.last_byte = now;
   const std::size_t before = c.bytes.size();
   c.bytes.append(chunk, std::size_t(n));
-  buffered += std::size_t(n);
   if (c.phase == Phase::kBody) return dispatch_if_complete(c);
   // Only the new bytes (and the three before them) can complete the terminator.
   const std::size_t from = before < 3 ? 0 : before - 3;
@@ -293,7 +305,10 @@ void HttpEdge::Impl::expire(Connection& c, Clock::time_point now) {
     if (now >= c.deadline) close_connection(c);
     return;
   }
-  if (now >= c.deadline || now >= c.last_byte + options.stall_timeout)
+  // A body must keep up, on average, the slowest accepted rate: holding a reservation while
+  // sending a byte now and then is refused as early as a stall.
+  const bool behind = c.phase == Phase::kBody && now > body_due(c, c.bytes.size() - c.head_end);
+  if (now >= c.deadline || behind || now >= c.last_byte + options.stall_timeout)
     refuse(c,
            {408, "request_timeout",
             "The request did not arrive in time; send it again (whole, without pauses)."},
@@ -319,11 +334,7 @@ void HttpEdge::Impl::edge_loop() {
     }
     take_new_connections(Clock::now());
     polled.assign(1, pollfd{wake_fd, POLLIN, 0});
-    const bool room = buffered < options.max_buffered_bytes;
-    for (const Connection& c : connections) {
-      const bool reading = c.phase != Phase::kBody || room;
-      polled.push_back(pollfd{c.fd, short(reading ? POLLIN : 0), 0});
-    }
+    for (const Connection& c : connections) polled.push_back(pollfd{c.fd, POLLIN, 0});
     ::poll(polled.data(), polled.size(), poll_timeout_ms(Clock::now()));
     if (polled[0].revents & POLLIN) {
       uint64_t count = 0;

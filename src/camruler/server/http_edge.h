@@ -27,7 +27,8 @@ namespace camruler::server {
 struct HttpEdgeOptions {
   HeadLimits limits;
   std::chrono::milliseconds head_timeout{10000};  // from connecting to the end of the head
-  // The body has body_grace plus its length at min_upload_rate to arrive (a 5 MB photo: 50 s).
+  // The body has body_grace plus its length at min_upload_rate to arrive (a 5 MB photo: 50 s),
+  // and must keep that pace on average all along.
   std::chrono::milliseconds body_grace{10000};
   double min_upload_rate = 128 * 1024;             // bytes per second
   std::chrono::milliseconds stall_timeout{20000};  // longest pause between two bytes received
@@ -35,10 +36,12 @@ struct HttpEdgeOptions {
   // After a refusal or an answer, what the client still sends is read and dropped for at most
   // this long before closing, so that it sees the answer instead of a reset connection.
   std::chrono::milliseconds linger{2000};
-  int max_connections = 512;                    // open at once; beyond: 503
-  int max_connections_per_client = 32;          // open at once from one address; beyond: 503
-  std::size_t max_buffered_bytes = 100u << 20;  // requests held in memory; beyond it reading waits
-  int workers = 14;                             // threads answering complete requests
+  int max_connections = 512;            // open at once; beyond: 503
+  int max_connections_per_client = 32;  // open at once from one address; beyond: 503
+  // Request bytes held at once (whole requests, reserved when their head arrives); a request that
+  // does not fit: 503.
+  std::size_t max_buffered_bytes = 100u << 20;
+  int workers = 14;  // threads answering complete requests
 };
 
 // One complete request, received and admitted.
