@@ -16,6 +16,7 @@
 #include "camruler/io/synth_gt_json.h"
 #include "camruler/measure/measure_pipeline.h"
 #include "camruler/synth/scene.h"
+#include "camruler/synth/wide_scene.h"
 
 #include <nlohmann/json.hpp>
 
@@ -45,6 +46,7 @@ struct EvalArgs {
   std::string lighting = "random";
   bool verbose = false;
   bool per_scene = false;
+  std::string kind = "default";
 };
 
 // Accumulates absolute and percent errors.
@@ -271,7 +273,8 @@ std::vector<std::string> synth_images(const std::string& dir) {
   return images;
 }
 
-int run_generated(const EvalArgs& args, int w, int h, std::optional<synth::Lighting> lighting) {
+int run_generated(const EvalArgs& args, int w, int h, std::optional<synth::Lighting> lighting,
+                  synth::SceneKind kind) {
   std::vector<std::string> images;
   if (!args.dir.empty()) {
     images = synth_images(args.dir);
@@ -295,7 +298,7 @@ int run_generated(const EvalArgs& args, int w, int h, std::optional<synth::Light
       o.min_tilt_deg = args.tilt_min;
       o.max_tilt_deg = args.tilt_max;
       o.lighting = lighting;
-      auto scene = synth::render_scene(synth::random_scene(o, args.seed + i));
+      auto scene = synth::render_scene(synth::scene_of_kind(kind, o, args.seed + i));
       bgr = scene.bgr;
       truths[i] = scene.truth;
       name = "seed " + std::to_string(args.seed + i);
@@ -345,6 +348,10 @@ RunFn setup_eval_measure(CLI::App& sub) {
   sub.add_option("--size", args->size, "Generated image size WxH (default 1600x1200)");
   sub.add_option("--lighting", args->lighting,
                  "controlled, daylight, dim, flash, mixed or random (default)");
+  sub.add_option("--kind", args->kind,
+                 "Generated scenes: default, or wide (every condition of docs/SYNTH.md's wide "
+                 "scenes: light tables, coloured light, glare, ID cards, pale objects, cylinders, "
+                 "touching objects, similar coins, objects across an edge or a corner)");
   sub.add_option("--jobs,-j", args->jobs, "Scenes evaluated in parallel (default 2)");
   sub.add_flag("--per-scene", args->per_scene, "Print one line per scene and per true object");
   sub.add_flag("--verbose,-v", args->verbose, "Print every matched object");
@@ -374,7 +381,12 @@ RunFn setup_eval_measure(CLI::App& sub) {
         return kExitUsage;
       }
     }
-    return run_generated(*args, w, h, lighting);
+    const auto kind = synth::parse_scene_kind(args->kind);
+    if (!kind) {
+      std::cerr << "camruler eval measure: --kind must be default or wide.\n";
+      return kExitUsage;
+    }
+    return run_generated(*args, w, h, lighting, *kind);
   };
 }
 

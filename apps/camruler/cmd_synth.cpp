@@ -6,6 +6,7 @@
 #include "camruler/core/reference_spec.h"
 #include "camruler/io/scene_truth_json.h"
 #include "camruler/synth/scene.h"
+#include "camruler/synth/wide_scene.h"
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -31,6 +32,7 @@ struct SynthArgs {
   bool light_table = false;
   std::string reference = "a4";
   int supersample = 2;
+  std::string kind = "default";
 };
 
 bool write_file(const std::filesystem::path& path, const void* data, size_t size) {
@@ -90,6 +92,11 @@ int run_synth(const SynthArgs& a) {
   options.allow_overhang = a.overhang;
   options.allow_distortion = a.distortion;
   options.allow_light_table = a.light_table;
+  const auto kind = synth::parse_scene_kind(a.kind);
+  if (!kind) {
+    std::cerr << "camruler synth: --kind must be default or wide.\n";
+    return kExitUsage;
+  }
 
   std::error_code ec;
   std::filesystem::create_directories(a.out, ec);
@@ -98,7 +105,7 @@ int run_synth(const SynthArgs& a) {
     return kExitOutput;
   }
   for (int i = 0; i < a.count; ++i) {
-    synth::SceneSpec spec = synth::random_scene(options, a.seed + uint64_t(i));
+    synth::SceneSpec spec = synth::scene_of_kind(*kind, options, a.seed + uint64_t(i));
     spec.supersample = a.supersample;
     const synth::RenderedScene scene = synth::render_scene(spec);
     char name[32];
@@ -141,6 +148,11 @@ RunFn setup_synth(CLI::App& sub) {
   sub.add_option("--reference", a->reference, "Reference: a4, letter, card, WxH, disc:D")
       ->capture_default_str();
   sub.add_option("--supersample", a->supersample, "Rays per pixel along each axis (1-4)")
+      ->capture_default_str();
+  sub.add_option("--kind", a->kind,
+                 "default, or wide: light and textured tables, coloured light, glare, ID cards, "
+                 "pale objects, boxes and cylinders, touching objects, similar coins, objects "
+                 "across an edge or a corner (docs/SYNTH.md)")
       ->capture_default_str();
   return [a] { return run_synth(*a); };
 }

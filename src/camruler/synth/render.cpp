@@ -49,10 +49,8 @@ inline float value_noise(double x, double y, uint32_t seed) {
 
 // ---- scene preparation ------------------------------------------------------------------------
 
-enum class TableKind { kWood, kCloth, kLight };
-
 struct TablePrep {
-  TableKind kind = TableKind::kWood;
+  TableSurface kind = TableSurface::kWood;
   cv::Vec3f base;
   double cos_a = 1, sin_a = 0;
   double ring_period = 8, board_width = 140;
@@ -76,6 +74,7 @@ struct FlatPrep {
   double band_h;
   std::vector<std::vector<int>> band_edges;
   cv::Vec3f albedo;
+  std::vector<FlatPrep> patches;  // printed regions, later ones on top
 
   bool contains(double x, double y) const {
     if (x < x0 || x > x1 || y < y0 || y > y1) return false;
@@ -101,6 +100,15 @@ struct BoxPrep {
   cv::Point2d shadow_a, shadow_b;
   double shadow_r;
   cv::Rect2d in_image;  // generous image-space bounds of the box (primary rays skip it outside)
+};
+
+// A capped cylinder from axis point a to b; its bounding box gives the image bounds and the
+// shadow capsule.
+struct CylinderPrep {
+  cv::Vec3d a, ba;  // axis start and axis vector (b - a)
+  double radius;
+  cv::Vec3f albedo;
+  BoxPrep bounds;
 };
 
 struct LightPrep {
@@ -129,12 +137,52 @@ struct Ctx {
   std::vector<SheetPrep> sheets;
   std::vector<FlatPrep> flats;
   std::vector<BoxPrep> boxes;
+  std::vector<CylinderPrep> cylinders;
   LightPrep light;
   double half_diag;
 };
 
 cv::Vec3f to_f(const cv::Vec3d& v) {
   return cv::Vec3f(float(v[0]), float(v[1]), float(v[2]));
+}
+
+// A table of the given surface; `rng` continues the texture seed's draws.
+TablePrep forced_table(TablePrep t, TableSurface surface, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0, 1);
+  t.kind = surface;
+  switch (surface) {
+    case TableSurface::kWood:
+      t.base = to_f(cv::Vec3d(55 + 15 * u(rng), 95 + 15 * u(rng), 140 + 20 * u(rng)) *
+                    (0.65 + 0.5 * u(rng)));
+      t.ring_period = 5 + 9 * u(rng);
+      t.board_width = 90 + 90 * u(rng);
+      break;
+    case TableSurface::kCloth:
+      t.base = to_f(cv::Vec3d(70 + 40 * u(rng), 60 + 30 * u(rng), 45 + 60 * u(rng)));
+      break;
+    case TableSurface::kLight:
+    case TableSurface::kAuto: {
+      const double v = 196 + 18 * u(rng);
+      t.kind = TableSurface::kLight;
+      t.base = cv::Vec3f(float(v - 4 * u(rng)), float(v), float(v + 3 * u(rng)));
+      break;
+    }
+    case TableSurface::kWhiteDesk: {
+      // A white laminate desk: as bright as the paper, or brighter, slightly cool or warm.
+      const double v = 214 + 30 * u(rng);
+      t.base = cv::Vec3f(float(v + 6 * (u(rng) - 0.5)), float(v), float(v + 6 * (u(rng) - 0.5)));
+      break;
+    }
+    case TableSurface::kBeige:
+      t.base = to_f(cv::Vec3d(140 + 30 * u(rng), 175 + 25 * u(rng), 200 + 25 * u(rng)));
+      break;
+    case TableSurface::kSpeckledStone: {
+      const double v = 150 + 70 * u(rng);
+      t.base = cv::Vec3f(float(v), float(v + 3 * u(rng)), float(v + 6 * u(rng)));
+      break;
+    }
+  }
+  return t;
 }
 
 TablePrep prepare_table(const SceneSpec& spec) {
@@ -145,21 +193,22 @@ TablePrep prepare_table(const SceneSpec& spec) {
   const double angle = u(rng) * CV_PI;
   t.cos_a = std::cos(angle);
   t.sin_a = std::sin(angle);
+  if (spec.table != TableSurface::kAuto) return forced_table(t, spec.table, rng);
   if (spec.light_table) {
-    t.kind = TableKind::kLight;
+    t.kind = TableSurface::kLight;
     const double v = 196 + 18 * u(rng);
     t.base = cv::Vec3f(float(v - 4 * u(rng)), float(v), float(v + 3 * u(rng)));
     return t;
   }
   if (u(rng) < 0.6) {
-    t.kind = TableKind::kWood;
+    t.kind = TableSurface::kWood;
     // Brown, from dark walnut to mid oak (BGR).
     const double k = 0.65 + 0.5 * u(rng);
     t.base = to_f(cv::Vec3d(55 + 15 * u(rng), 95 + 15 * u(rng), 140 + 20 * u(rng)) * k);
     t.ring_period = 5 + 9 * u(rng);
     t.board_width = 90 + 90 * u(rng);
   } else {
-    t.kind = TableKind::kCloth;
+    t.kind = TableSurface::kCloth;
     // Dark grey, blue, green or red cloth.
     static const cv::Vec3d palette[] = {
         {70, 70, 72}, {105, 60, 40}, {55, 85, 45}, {45, 45, 110}, {95, 80, 70}};
@@ -172,11 +221,31 @@ cv::Vec3f table_albedo(const TablePrep& t, double x, double y) {
   const double a = x * t.cos_a + y * t.sin_a;   // along the grain / warp
   const double b = -x * t.sin_a + y * t.cos_a;  // across
   switch (t.kind) {
-    case TableKind::kLight: {
+    case TableSurface::kAuto:
+    case TableSurface::kLight: {
       const float n = value_noise(x / 30, y / 30, t.seed);
       return t.base * (0.97f + 0.05f * n);
     }
-    case TableKind::kWood: {
+    case TableSurface::kWhiteDesk: {
+      const float n = value_noise(x / 60, y / 60, t.seed);
+      return t.base * (0.985f + 0.03f * n);
+    }
+    case TableSurface::kBeige: {
+      const float n =
+          value_noise(x / 8, y / 8, t.seed) + 0.5f * value_noise(x / 1.5, y / 1.5, t.seed + 1);
+      return t.base * (0.93f + 0.09f * n);
+    }
+    case TableSurface::kSpeckledStone: {
+      // Terrazzo-like: a mottled ground with dark and light grains of 1-3 mm.
+      const float ground = value_noise(x / 20, y / 20, t.seed);
+      const float grain = value_noise(x / 1.6, y / 1.6, t.seed + 1);
+      const float grain2 = value_noise(x / 2.7, y / 2.7, t.seed + 2);
+      float k = 0.9f + 0.12f * ground;
+      if (grain > 0.8f) k *= 0.45f;
+      if (grain2 > 0.85f) k *= 1.2f;
+      return t.base * k;
+    }
+    case TableSurface::kWood: {
       const double warp =
           7 * value_noise(a / 160, b / 45, t.seed) + 1.5 * value_noise(a / 40, b / 9, t.seed + 1);
       const double ring = 0.5 + 0.5 * std::sin(2 * CV_PI * (b + warp) / t.ring_period);
@@ -187,7 +256,7 @@ cv::Vec3f table_albedo(const TablePrep& t, double x, double y) {
       const float tone = 0.9f + 0.2f * lattice(board_id, 7, t.seed + 3);
       return t.base * float((0.74 + 0.18 * ring + 0.16 * streak) * seam * tone);
     }
-    case TableKind::kCloth: {
+    case TableSurface::kCloth: {
       const double weave = std::sin(2 * CV_PI * a / 1.6) * std::sin(2 * CV_PI * b / 1.6);
       const float mottle = value_noise(x / 25, y / 25, t.seed);
       const float fibre = value_noise(x / 0.5, y / 0.5, t.seed + 1);
@@ -221,7 +290,21 @@ FlatPrep prepare_flat(const FlatObject& obj) {
     const int b1 = std::clamp(int((std::max(p.y, q.y) - f.y0) / f.band_h), 0, f.bands - 1);
     for (int b = b0; b <= b1; ++b) f.band_edges[b].push_back(int(e));
   }
+  for (const ColourPatch& patch : obj.patches) {
+    if (patch.outline_in_world.size() < 3) continue;
+    FlatObject region;
+    region.outline_in_world = patch.outline_in_world;
+    region.thickness_mm = obj.thickness_mm;
+    region.bgr = patch.bgr;
+    f.patches.push_back(prepare_flat(region));
+  }
   return f;
+}
+
+cv::Vec3f flat_albedo(const FlatPrep& f, double x, double y) {
+  for (auto it = f.patches.rbegin(); it != f.patches.rend(); ++it)
+    if (it->contains(x, y)) return it->albedo;
+  return f.albedo;
 }
 
 LightPrep prepare_light(const SceneSpec& spec) {
@@ -272,6 +355,11 @@ LightPrep prepare_light(const SceneSpec& spec) {
       l.tint_a = cv::Vec3d(0.78, 0.95, 1.15);  // warm lamp
       l.tint_b = cv::Vec3d(1.12, 1.0, 0.85);   // cool window
       break;
+  }
+  if (spec.glare_level > 0) {
+    l.glare_center = spec.glare_center_px;
+    l.glare_sigma = std::max(1.0, spec.glare_sigma_px);
+    l.glare_amp = spec.glare_level;
   }
   l.norm = l.ambient + l.diffuse * (l.flash ? 1.0 : l.dir[2]);
   l.cam_height = std::max(1.0, spec.camera.center_in_world().z);
@@ -385,6 +473,62 @@ bool hit_box(const BoxPrep& b, const cv::Vec3d& o, const cv::Vec3d& d, double t_
   return true;
 }
 
+CylinderPrep prepare_cylinder(const CylinderObject& cyl, const LightPrep& light,
+                              const PinholeCamera& cam) {
+  CylinderPrep c;
+  c.radius = cyl.diameter_mm / 2;
+  c.albedo = to_f(cyl.bgr);
+  if (cyl.lying) {
+    const cv::Vec3d axis(std::cos(cyl.yaw_rad), std::sin(cyl.yaw_rad), 0);
+    const cv::Vec3d center(cyl.center_in_world.x, cyl.center_in_world.y, c.radius);
+    c.a = center - axis * (cyl.length_mm / 2);
+    c.ba = axis * cyl.length_mm;
+  } else {
+    c.a = cv::Vec3d(cyl.center_in_world.x, cyl.center_in_world.y, 0);
+    c.ba = cv::Vec3d(0, 0, cyl.length_mm);
+  }
+  c.bounds = prepare_box(cylinder_bounding_box(cyl), light, cam);
+  return c;
+}
+
+// Nearest entry of a ray into a capped cylinder beyond t_min (body or either cap).
+bool hit_cylinder(const CylinderPrep& c, const cv::Vec3d& o, const cv::Vec3d& d, double t_min,
+                  double& t_hit, cv::Vec3d* normal) {
+  const cv::Vec3d oc = o - c.a;
+  const double baba = c.ba.dot(c.ba), bard = c.ba.dot(d), baoc = c.ba.dot(oc);
+  const double k2 = baba * d.dot(d) - bard * bard;
+  const double k1 = baba * oc.dot(d) - baoc * bard;
+  const double k0 = baba * oc.dot(oc) - baoc * baoc - c.radius * c.radius * baba;
+  double best = kInf;
+  cv::Vec3d best_n;
+  if (k2 > 1e-12) {
+    const double disc = k1 * k1 - k2 * k0;
+    if (disc >= 0) {
+      const double t = (-k1 - std::sqrt(disc)) / k2;  // entry through the curved side
+      const double y = baoc + t * bard;
+      if (t > t_min && y > 0 && y < baba) {
+        best = t;
+        best_n = (oc + t * d - c.ba * (y / baba)) / c.radius;
+      }
+    }
+  }
+  if (std::abs(bard) > 1e-12) {
+    for (double cap : {0.0, baba}) {
+      const double t = (cap - baoc) / bard;
+      if (t <= t_min || t >= best) continue;
+      const cv::Vec3d q = oc + t * d - c.ba * (cap / baba);
+      if (q.dot(q) <= c.radius * c.radius) {
+        best = t;
+        best_n = c.ba * ((cap > 0 ? 1.0 : -1.0) / std::sqrt(baba));
+      }
+    }
+  }
+  if (best == kInf) return false;
+  t_hit = best;
+  if (normal) *normal = best_n;
+  return true;
+}
+
 double point_segment_dist(const cv::Point2d& p, const cv::Point2d& a, const cv::Point2d& b) {
   const cv::Point2d ab = b - a;
   const double len2 = ab.dot(ab);
@@ -394,26 +538,53 @@ double point_segment_dist(const cv::Point2d& p, const cv::Point2d& a, const cv::
 }
 
 // Fraction of the light reaching point p (0: full shadow). `self` is a box to ignore.
+// Solids are numbered boxes first, then cylinders; flat objects shade only with flat_shadows.
+bool in_shadow_reach(const BoxPrep& b, const cv::Vec3d& p) {
+  return point_segment_dist({p[0], p[1]}, b.shadow_a, b.shadow_b) <= b.shadow_r;
+}
+
+bool flat_blocks(const FlatPrep& f, const cv::Vec3d& p, const cv::Vec3d& dir) {
+  if (f.z <= p[2] + 1e-6 || dir[2] <= 1e-6) return false;
+  const double t = (f.z - p[2]) / dir[2];
+  return f.contains(p[0] + t * dir[0], p[1] + t * dir[1]);
+}
+
 double light_visibility(const Ctx& ctx, const cv::Vec3d& p, int self, int set) {
-  if (!ctx.light.shadows || ctx.boxes.empty()) return 1;
-  int blocked = 0;
-  bool any_candidate = false;
-  for (size_t i = 0; i < ctx.boxes.size(); ++i) {
-    if (int(i) == self) continue;
-    const BoxPrep& b = ctx.boxes[i];
-    if (point_segment_dist({p[0], p[1]}, b.shadow_a, b.shadow_b) <= b.shadow_r)
-      any_candidate = true;
-  }
-  if (!any_candidate) return 1;
-  for (const cv::Vec3d& dir : ctx.light.jitter[set]) {
-    for (size_t i = 0; i < ctx.boxes.size(); ++i) {
-      if (int(i) == self) continue;
-      double t;
-      if (hit_box(ctx.boxes[i], p, dir, 1e-6, t, nullptr)) {
-        ++blocked;
-        break;
-      }
+  const bool flats = ctx.spec->flat_shadows && !ctx.flats.empty();
+  if (!ctx.light.shadows || (ctx.boxes.empty() && ctx.cylinders.empty() && !flats)) return 1;
+  // Candidates within reach of p, in fixed buffers: this runs for every ray. Scenes hold a few
+  // objects; past kMaxCasters the rest cast no shadow.
+  constexpr int kMaxCasters = 64;
+  const int n_boxes = int(ctx.boxes.size());
+  int solids[kMaxCasters], n_solids = 0;
+  for (int i = 0; i < n_boxes && n_solids < kMaxCasters; ++i)
+    if (i != self && in_shadow_reach(ctx.boxes[i], p)) solids[n_solids++] = i;
+  for (int i = 0; i < int(ctx.cylinders.size()) && n_solids < kMaxCasters; ++i)
+    if (n_boxes + i != self && in_shadow_reach(ctx.cylinders[i].bounds, p))
+      solids[n_solids++] = n_boxes + i;
+  const FlatPrep* near_flats[kMaxCasters];
+  int n_flats = 0;
+  if (flats) {
+    const double reach = 3.0;  // mm: flats are at most a few mm thick
+    for (size_t k = 0; k < ctx.flats.size() && n_flats < kMaxCasters; ++k) {
+      const FlatPrep& f = ctx.flats[k];
+      if (p[0] > f.x0 - reach && p[0] < f.x1 + reach && p[1] > f.y0 - reach &&
+          p[1] < f.y1 + reach && f.z > p[2] + 1e-6)
+        near_flats[n_flats++] = &f;
     }
+  }
+  if (n_solids == 0 && n_flats == 0) return 1;
+  int blocked = 0;
+  for (const cv::Vec3d& dir : ctx.light.jitter[set]) {
+    bool hit = false;
+    for (int k = 0; k < n_solids && !hit; ++k) {
+      const int i = solids[k];
+      double t;
+      hit = i < n_boxes ? hit_box(ctx.boxes[i], p, dir, 1e-6, t, nullptr)
+                        : hit_cylinder(ctx.cylinders[i - n_boxes], p, dir, 1e-6, t, nullptr);
+    }
+    for (int k = 0; k < n_flats && !hit; ++k) hit = flat_blocks(*near_flats[k], p, dir);
+    blocked += hit;
   }
   return 1.0 - blocked / 8.0;
 }
@@ -463,14 +634,28 @@ cv::Vec3f shade(const Ctx& ctx, const cv::Vec3d& d, double u, double v, double i
       hit = true;
     }
   }
+  for (size_t i = 0; i < ctx.cylinders.size(); ++i) {
+    const cv::Rect2d& r = ctx.cylinders[i].bounds.in_image;
+    if (iu < r.x || iv < r.y || iu > r.x + r.width || iv > r.y + r.height) continue;
+    double t;
+    cv::Vec3d n;
+    if (hit_cylinder(ctx.cylinders[i], o, d, 0, t, &n) && t < t_best) {
+      t_best = t;
+      normal = n;
+      albedo = ctx.cylinders[i].albedo;
+      self = int(ctx.boxes.size() + i);
+      hit = true;
+    }
+  }
   if (d[2] < 0) {
     for (const FlatPrep& f : ctx.flats) {
       const double t = (f.z - o[2]) / d[2];
       if (t <= 0 || t >= t_best) continue;
-      if (f.contains(o[0] + t * d[0], o[1] + t * d[1])) {
+      const double x = o[0] + t * d[0], y = o[1] + t * d[1];
+      if (f.contains(x, y)) {
         t_best = t;
         normal = cv::Vec3d(0, 0, 1);
-        albedo = f.albedo;
+        albedo = flat_albedo(f, x, y);
         self = -1;
         hit = true;
       }
@@ -528,6 +713,7 @@ cv::Vec3f shade(const Ctx& ctx, const cv::Vec3d& d, double u, double v, double i
     const double w = std::clamp(0.5 + 0.7 * (px * L.tint_axis[0] + py * L.tint_axis[1]), 0.0, 1.0);
     tint = L.tint_a * (1 - w) + L.tint_b * w;
   }
+  tint = tint.mul(ctx.spec->light_tint);
   const float k = float(irradiance * gain);
   cv::Vec3f out(albedo[0] * k * float(tint[0]), albedo[1] * k * float(tint[1]),
                 albedo[2] * k * float(tint[2]));
@@ -579,6 +765,38 @@ cv::Point2d undistort_normalized(const cv::Vec<double, 5>& k, double xd, double 
 
 }  // namespace
 
+const char* table_surface_name(TableSurface surface) {
+  switch (surface) {
+    case TableSurface::kAuto:
+      return "auto";
+    case TableSurface::kWood:
+      return "wood";
+    case TableSurface::kCloth:
+      return "cloth";
+    case TableSurface::kLight:
+      return "light";
+    case TableSurface::kWhiteDesk:
+      return "white-desk";
+    case TableSurface::kBeige:
+      return "beige";
+    case TableSurface::kSpeckledStone:
+      return "speckled-stone";
+  }
+  return "auto";
+}
+
+std::optional<TableSurface> parse_table_surface(const std::string& name) {
+  for (TableSurface s :
+       {TableSurface::kAuto, TableSurface::kWood, TableSurface::kCloth, TableSurface::kLight,
+        TableSurface::kWhiteDesk, TableSurface::kBeige, TableSurface::kSpeckledStone})
+    if (name == table_surface_name(s)) return s;
+  return std::nullopt;
+}
+
+TableSurface resolved_table_surface(const SceneSpec& spec) {
+  return prepare_table(spec).kind;
+}
+
 RenderedScene render_scene(const SceneSpec& spec) {
   const PinholeCamera& cam = spec.camera;
   const int ss = std::max(1, spec.supersample);
@@ -602,6 +820,8 @@ RenderedScene render_scene(const SceneSpec& spec) {
     if (f.outline_in_world.size() >= 3) ctx.flats.push_back(prepare_flat(f));
   ctx.light = prepare_light(spec);
   for (const BoxObject& b : spec.boxes) ctx.boxes.push_back(prepare_box(b, ctx.light, cam));
+  for (const CylinderObject& c : spec.cylinders)
+    ctx.cylinders.push_back(prepare_cylinder(c, ctx.light, cam));
   ctx.half_diag = 0.5 * std::hypot(cam.width, cam.height);
 
   const bool distorted = cv::norm(cam.distortion) > 0;

@@ -56,6 +56,12 @@ inline constexpr Lighting kAllLightings[] = {Lighting::kControlled, Lighting::kD
 
 enum class SheetPattern { kPlainPaper, kCheckerboard };
 
+// The table around the sheet. kAuto: wood or cloth (or, with SceneSpec::light_table, a light
+// table), drawn from the texture seed; the others are forced.
+enum class TableSurface { kAuto, kWood, kCloth, kLight, kWhiteDesk, kBeige, kSpeckledStone };
+const char* table_surface_name(TableSurface surface);
+std::optional<TableSurface> parse_table_surface(const std::string& name);
+
 // A reference on the table: its world pose (corner 0 position, direction of its x axis).
 struct SheetPlacement {
   ReferenceSpec spec;  // rectangle or disc (disc: corner_in_world is its centre)
@@ -74,11 +80,18 @@ struct SheetPlacement {
 
 // A flat object (card, coin, washer, paper cut-out) lying on the table: a polygon in world mm,
 // thickness_mm above the plane (its top face is what the camera sees).
+// A region printed on a flat object's top face (an ID card's band, name strip or photo).
+struct ColourPatch {
+  std::vector<cv::Point2d> outline_in_world;
+  cv::Vec3d bgr{255, 255, 255};
+};
+
 struct FlatObject {
-  std::string kind;  // "rectangle", "disc", "ellipse", "triangle", "polygon"
+  std::string kind;  // "rectangle", "disc", "ellipse", "triangle", "polygon", "card", "note", ...
   std::vector<cv::Point2d> outline_in_world;
   double thickness_mm = 0.3;
   cv::Vec3d bgr{40, 40, 40};
+  std::vector<ColourPatch> patches;  // printed on top, later ones over earlier ones
 };
 
 // A box standing on the table: footprint length x width centred at center_in_world, rotated
@@ -94,18 +107,44 @@ struct BoxObject {
 // The box's footprint corners on the table, counter-clockwise (world mm).
 std::vector<cv::Point2d> box_footprint_in_world(const BoxObject& box);
 
+// A cylinder on the table: standing on one end (a can: footprint a disc of diameter_mm,
+// length_mm tall) or lying on its side (a battery, a bottle: footprint length_mm x diameter_mm
+// along yaw_rad, diameter_mm tall).
+struct CylinderObject {
+  cv::Point2d center_in_world{0, 0};  // centre of the footprint
+  double yaw_rad = 0;                 // lying: direction of the axis
+  double diameter_mm = 30, length_mm = 60;
+  bool lying = false;
+  cv::Vec3d bgr{60, 60, 150};
+  std::string kind() const { return lying ? "cylinder_lying" : "cylinder_standing"; }
+  double height_mm() const { return lying ? diameter_mm : length_mm; }
+};
+
+// The cylinder's footprint on the table (a 180-gon or a rectangle), counter-clockwise.
+std::vector<cv::Point2d> cylinder_footprint_in_world(const CylinderObject& cylinder);
+
+// The box that holds the cylinder (its bounds and the reach of its shadow).
+BoxObject cylinder_bounding_box(const CylinderObject& cylinder);
+
 struct SceneSpec {
   PinholeCamera camera;
   std::vector<SheetPlacement> sheets;  // usually one; zero or two for bad-input tests
   std::vector<FlatObject> flat_objects;
   std::vector<BoxObject> boxes;
+  std::vector<CylinderObject> cylinders;
   Lighting lighting = Lighting::kControlled;
-  bool light_table = false;                      // table nearly as bright as the paper
-  uint64_t texture_seed = 1;                     // table wood/cloth texture
-  double noise_sigma = 2.0;                      // sensor noise, 0..255 levels
-  double blur_sigma_px = 0.6;                    // optics blur
-  int jpeg_quality = 92;                         // 0: no JPEG round trip
-  int supersample = 2;                           // anti-aliasing: rays per pixel along each axis
+  bool light_table = false;  // with TableSurface::kAuto: table nearly as bright as the paper
+  TableSurface table = TableSurface::kAuto;
+  cv::Vec3d light_tint{1, 1, 1};  // coloured light: BGR gains on top of the lighting's own tint
+  // A glare spot (a lamp's reflection) for any lighting: added light, Gaussian in the image.
+  cv::Point2d glare_center_px{0, 0};
+  double glare_sigma_px = 1, glare_level = 0;  // 0..255 added at the centre; 0: none
+  bool flat_shadows = false;   // flat objects cast shadows (a thin dark line along their edge)
+  uint64_t texture_seed = 1;   // table wood/cloth texture
+  double noise_sigma = 2.0;    // sensor noise, 0..255 levels
+  double blur_sigma_px = 0.6;  // optics blur
+  int jpeg_quality = 92;       // 0: no JPEG round trip
+  int supersample = 2;         // anti-aliasing: rays per pixel along each axis
   cv::Vec3d light_dir_in_world{0.3, -0.2, 1.0};  // towards the main light (shadows of boxes)
   uint64_t lighting_seed = 1;  // gradient directions, flash hot-spot position and size
   uint64_t noise_seed = 1;     // sensor noise pattern
@@ -125,6 +164,9 @@ struct RandomSceneOptions {
 
 // A random but valid scene: the whole sheet in view with a margin, objects not overlapping.
 SceneSpec random_scene(const RandomSceneOptions& options, uint64_t seed);
+
+// The table surface a scene is rendered with (kAuto resolved as the renderer resolves it).
+TableSurface resolved_table_surface(const SceneSpec& spec);
 
 struct ObjectTruth {
   std::string kind;

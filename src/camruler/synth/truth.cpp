@@ -48,9 +48,11 @@ Projected project_points(const PinholeCamera& cam, const std::vector<cv::Point3d
   return out;
 }
 
+// `outline_points`: the 3D points whose projections bound the object in the image (empty: the
+// footprint at z = 0 and at top_z).
 ObjectTruth footprint_truth(const SceneSpec& spec, const std::string& kind,
                             const std::vector<cv::Point2d>& footprint_in_world, double top_z,
-                            double height_mm) {
+                            double height_mm, const std::vector<cv::Point3d>& outline_points = {}) {
   ObjectTruth t;
   t.kind = kind;
   t.height_mm = height_mm;
@@ -68,11 +70,12 @@ ObjectTruth footprint_truth(const SceneSpec& spec, const std::string& kind,
       sheet ? sheet->world_from_sheet(t.center_in_sheet) : t.center_in_sheet;
   if (auto q = spec.camera.project({c_world.x, c_world.y, 0.0})) t.center_in_image = *q;
   t.overhangs_sheet = n_in > 0 && n_in < int(footprint_in_world.size());
-  std::vector<cv::Point3d> pts;
-  for (const auto& p : footprint_in_world) {
-    pts.emplace_back(p.x, p.y, top_z);
-    if (height_mm > 0) pts.emplace_back(p.x, p.y, 0.0);
-  }
+  std::vector<cv::Point3d> pts = outline_points;
+  if (pts.empty())
+    for (const auto& p : footprint_in_world) {
+      pts.emplace_back(p.x, p.y, top_z);
+      if (height_mm > 0) pts.emplace_back(p.x, p.y, 0.0);
+    }
   const Projected pr = project_points(spec.camera, pts);
   t.fully_visible = pr.inside;
   t.bbox_in_image = pr.bbox;
@@ -80,7 +83,53 @@ ObjectTruth footprint_truth(const SceneSpec& spec, const std::string& kind,
   return t;
 }
 
+constexpr int kCylinderOutlinePoints = 180;
+
+// Points on the two end circles of a cylinder: their projections' hull is its silhouette.
+std::vector<cv::Point3d> cylinder_outline_points(const CylinderObject& c) {
+  const double r = c.diameter_mm / 2;
+  std::vector<cv::Point3d> pts;
+  for (int i = 0; i < kCylinderOutlinePoints; ++i) {
+    const double t = 2 * CV_PI * i / kCylinderOutlinePoints;
+    if (c.lying) {
+      const cv::Point2d axis(std::cos(c.yaw_rad), std::sin(c.yaw_rad)), side(-axis.y, axis.x);
+      for (double end : {-c.length_mm / 2, c.length_mm / 2}) {
+        const cv::Point2d q = c.center_in_world + axis * end + side * (r * std::cos(t));
+        pts.emplace_back(q.x, q.y, r + r * std::sin(t));
+      }
+    } else {
+      for (double z : {0.0, c.length_mm})
+        pts.emplace_back(c.center_in_world.x + r * std::cos(t),
+                         c.center_in_world.y + r * std::sin(t), z);
+    }
+  }
+  return pts;
+}
+
 }  // namespace
+
+BoxObject cylinder_bounding_box(const CylinderObject& c) {
+  BoxObject b;
+  b.kind = c.kind();
+  b.center_in_world = c.center_in_world;
+  b.yaw_rad = c.lying ? c.yaw_rad : 0;
+  b.length_mm = c.lying ? c.length_mm : c.diameter_mm;
+  b.width_mm = c.diameter_mm;
+  b.height_mm = c.height_mm();
+  b.bgr = c.bgr;
+  return b;
+}
+
+std::vector<cv::Point2d> cylinder_footprint_in_world(const CylinderObject& c) {
+  if (c.lying) return box_footprint_in_world(cylinder_bounding_box(c));
+  std::vector<cv::Point2d> out;
+  for (int i = 0; i < kCylinderOutlinePoints; ++i) {
+    const double t = 2 * CV_PI * i / kCylinderOutlinePoints;
+    out.emplace_back(c.center_in_world.x + c.diameter_mm / 2 * std::cos(t),
+                     c.center_in_world.y + c.diameter_mm / 2 * std::sin(t));
+  }
+  return out;
+}
 
 std::vector<cv::Point2d> box_footprint_in_world(const BoxObject& box) {
   const double c = std::cos(box.yaw_rad), s = std::sin(box.yaw_rad);
@@ -120,8 +169,15 @@ SceneTruth compute_truth(const SceneSpec& spec) {
   for (const BoxObject& box : spec.boxes)
     truth.objects.push_back(
         footprint_truth(spec, box.kind, box_footprint_in_world(box), box.height_mm, box.height_mm));
+  for (const CylinderObject& c : spec.cylinders)
+    truth.objects.push_back(footprint_truth(spec, c.kind(), cylinder_footprint_in_world(c),
+                                            c.height_mm(), c.height_mm(),
+                                            cylinder_outline_points(c)));
   truth.tilt_deg = camera_tilt_deg(cam);
   truth.lighting = lighting_name(spec.lighting);
+  if (spec.light_tint != cv::Vec3d(1, 1, 1)) truth.lighting += "+coloured";
+  if (spec.glare_level > 0) truth.lighting += "+glare";
+  truth.table = table_surface_name(resolved_table_surface(spec));
   truth.intrinsics = cam.intrinsics();
   truth.image_size = cv::Size(cam.width, cam.height);
   truth.distortion = cam.distortion;
