@@ -104,7 +104,8 @@ std::variant<std::vector<MotRecord>, MotReadError> read_mot_file(const std::stri
 
 std::string format_mot(const std::vector<MotRecord>& records) {
   std::string out;
-  char line[256];
+  // Wide enough for %.2f of the largest finite double (309 digits) in all four box fields.
+  char line[1600];
   for (const MotRecord& r : records) {
     std::snprintf(line, sizeof line, "%d,%d,%.2f,%.2f,%.2f,%.2f,%.4g,%g,%g,%g\n", r.frame, r.id,
                   r.box_in_image.x, r.box_in_image.y, r.box_in_image.width, r.box_in_image.height,

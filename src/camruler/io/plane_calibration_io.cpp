@@ -1,5 +1,7 @@
 #include "camruler/io/plane_calibration_io.h"
 
+#include "camruler/io/file_storage_matrix.h"
+
 #include <opencv2/core.hpp>
 
 #include <filesystem>
@@ -11,10 +13,8 @@ constexpr const char* kFormat = "camruler-plane-1";
 
 template <int R, int C>
 bool read_matx(const cv::FileNode& node, cv::Matx<double, R, C>& out) {
-  if (node.empty()) return false;
   cv::Mat m;
-  node >> m;
-  if (m.rows * m.cols != R * C) return false;
+  if (!read_small_matrix(node, m) || m.rows * m.cols * m.channels() != R * C) return false;
   m.convertTo(m, CV_64F);
   out = cv::Matx<double, R, C>(m.reshape(1, R));
   return true;
@@ -125,9 +125,9 @@ std::variant<plane::PlaneCalibration, std::string> read_plane_calibration(const 
         return path + " has a pose without translation";
       pose.translation_cam_from_plane = {t(0), t(1), t(2)};
       cv::Mat d;
-      fs["distortion_coefficients"] >> d;
+      read_small_matrix(fs["distortion_coefficients"], d);
       if (!d.empty()) {
-        d.convertTo(d, CV_64F);
+        d.reshape(1).convertTo(d, CV_64F);
         pose.distortion.assign(d.begin<double>(), d.end<double>());
       }
       int given = 0;
@@ -155,9 +155,9 @@ std::variant<plane::CameraIntrinsics, std::string> read_camera_intrinsics(const 
       found = read_matx(fs[k_keys[i]], in.camera_matrix);
       if (found) {
         cv::Mat d;
-        fs[d_keys[i]] >> d;
+        read_small_matrix(fs[d_keys[i]], d);
         if (!d.empty()) {
-          d.convertTo(d, CV_64F);
+          d.reshape(1).convertTo(d, CV_64F);
           in.distortion.assign(d.begin<double>(), d.end<double>());
         }
       }

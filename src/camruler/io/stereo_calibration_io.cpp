@@ -1,5 +1,7 @@
 #include "camruler/io/stereo_calibration_io.h"
 
+#include "camruler/io/file_storage_matrix.h"
+
 #include <opencv2/core.hpp>
 
 #include <cmath>
@@ -22,12 +24,7 @@ bool read_mat(const cv::FileStorage& fs, const char* key, cv::Mat& out) {
   const cv::FileNode node = fs[key];
   if (node.empty()) return true;
   cv::Mat m;
-  try {
-    node >> m;
-  } catch (const cv::Exception&) {
-    return false;
-  }
-  if (m.empty()) return false;
+  if (!read_small_matrix(node, m)) return false;
   m.convertTo(out, CV_64F);
   return true;
 }

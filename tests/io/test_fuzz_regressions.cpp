@@ -1,0 +1,75 @@
+// Inputs found by the fuzz harnesses (fuzz/, scripts/fuzz.sh), kept as regression tests: each
+// crashed or ran out of memory before its fix.
+#include "camruler/io/file_storage_matrix.h"
+#include "camruler/io/mot_io.h"
+#include "camruler/io/plane_calibration_io.h"
+#include "camruler/io/stereo_calibration_io.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace camruler::io {
+namespace {
+
+std::string written(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / ("camruler-fuzz-regression-" + name);
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+// A matrix header promising far more values than the file holds: OpenCV would allocate
+// rows x cols first (48 GB for the fuzzer's "rows: s", which OpenCV reads as a huge number).
+const char* kLyingMatrix =
+    "!!opencv-matrix\n   rows: 100000\n   cols: 100000\n   dt: d\n   data: [ 1., 2., 3. ]\n";
+const char* kCameraMatrix =
+    "!!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 800., 0., 320., 0., 800., "
+    "240., 0., 0., 1. ]\n";
+
+TEST(FuzzRegressions, MatrixHeadersAreCheckedAgainstTheirData) {
+  const std::string path = written(
+      "lying.yml", std::string("%YAML:1.0\n---\nM1: ") + kLyingMatrix + "good: " + kCameraMatrix);
+  cv::FileStorage fs(path, cv::FileStorage::READ);
+  cv::Mat m;
+  EXPECT_FALSE(read_small_matrix(fs["M1"], m));
+  EXPECT_TRUE(m.empty());
+  ASSERT_TRUE(read_small_matrix(fs["good"], m));
+  EXPECT_EQ(m.size(), cv::Size(3, 3));
+  EXPECT_FALSE(read_small_matrix(fs["absent"], m));
+}
+
+TEST(FuzzRegressions, StereoCalibrationWithALyingMatrixIsAnError) {
+  const std::string path = written(
+      "stereo.yml", std::string("%YAML:1.0\n---\nM1: ") + kCameraMatrix + "D1: " + kLyingMatrix +
+                        "M2: " + kCameraMatrix + "D2: " + kLyingMatrix);
+  EXPECT_TRUE(std::holds_alternative<std::string>(read_stereo_calibration(path)));
+}
+
+TEST(FuzzRegressions, PlaneCalibrationWithALyingMatrixIsAnError) {
+  const std::string path =
+      written("plane.yml", std::string("%YAML:1.0\n---\nformat: camruler-plane-1\n"
+                                       "plane_from_image: ") +
+                               kLyingMatrix);
+  EXPECT_TRUE(std::holds_alternative<std::string>(read_plane_calibration(path)));
+  const std::string intrinsics =
+      written("intrinsics.yml", std::string("%YAML:1.0\n---\ncamera_matrix: ") + kCameraMatrix +
+                                    "distortion_coefficients: " + kLyingMatrix);
+  auto read = read_camera_intrinsics(intrinsics);
+  ASSERT_TRUE(std::holds_alternative<plane::CameraIntrinsics>(read));
+  EXPECT_TRUE(std::get<plane::CameraIntrinsics>(read).distortion.empty());
+}
+
+TEST(FuzzRegressions, HugeMotCoordinatesSurviveARoundTrip) {
+  // format_mot cut this line at 256 characters, so the file it wrote could not be read back.
+  const std::string text = "1,-1,1" + std::string(300, '2') + ",120,35,80,0.4,-1,-1,-1\n";
+  auto parsed = parse_mot_text(text, "det.txt");
+  ASSERT_TRUE(std::holds_alternative<std::vector<MotRecord>>(parsed));
+  auto again = parse_mot_text(format_mot(std::get<std::vector<MotRecord>>(parsed)), "again.txt");
+  ASSERT_TRUE(std::holds_alternative<std::vector<MotRecord>>(again))
+      << std::get<MotReadError>(again).message;
+  EXPECT_EQ(std::get<std::vector<MotRecord>>(again).size(), 1u);
+}
+
+}  // namespace
+}  // namespace camruler::io
