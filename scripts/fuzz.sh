@@ -5,6 +5,8 @@
 # makes the script fail; every such input becomes a regression test.
 # Usage: scripts/fuzz.sh [seconds-per-harness] [harness...]   (default 60 s, every harness)
 #   e.g. scripts/fuzz.sh 600 image_loader mot_reader
+#   CAMRULER_FUZZ_ARGS adds libFuzzer flags, e.g. "-fork=1 -ignore_crashes=1" to go on past a
+#   known crash (each is still saved in build-fuzz/crashes/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
@@ -22,8 +24,10 @@ for h in "${harnesses[@]}"; do
   max_len=4096
   case $h in image_loader | yolo_graph) max_len=65536 ;; esac
   echo "== $h: ${seconds} s" >&2
+  # shellcheck disable=SC2086 # the extra flags are meant to split
   if ! build-fuzz/fuzz/fuzz_"$h" -max_total_time="$seconds" -max_len="$max_len" -timeout=10 \
-      -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$crashes" "$work" "$corpus" \
+      -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$crashes" ${CAMRULER_FUZZ_ARGS:-} \
+      "$work" "$corpus" \
       2>build-fuzz/fuzz-"$h".log; then
     echo "$h: FAILED, see build-fuzz/fuzz-$h.log and $crashes" >&2
     status=1
