@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <csetjmp>
+#include <cstdarg>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 

@@ -2,6 +2,8 @@
 
 #include "camruler/io/exif_orientation.h"
 
+#include <algorithm>
+
 // libjpeg's headers need size_t and FILE declared first.
 #include <jerror.h>
 #include <jpeglib.h>
