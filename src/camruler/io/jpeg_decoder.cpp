@@ -3,13 +3,14 @@
 #include "camruler/io/exif_orientation.h"
 
 #include <algorithm>
-
-// libjpeg's headers need size_t and FILE declared first.
-#include <jerror.h>
-#include <jpeglib.h>
 #include <csetjmp>
 #include <cstdio>
 #include <cstring>
+
+// libjpeg's headers need size_t and FILE declared first (above), and jerror.h needs jpeglib.h.
+#include <jpeglib.h>
+
+#include <jerror.h>
 
 namespace camruler::io {
 namespace {
