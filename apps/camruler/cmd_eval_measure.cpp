@@ -349,9 +349,8 @@ RunFn setup_eval_measure(CLI::App& sub) {
   sub.add_option("--lighting", args->lighting,
                  "controlled, daylight, dim, flash, mixed or random (default)");
   sub.add_option("--kind", args->kind,
-                 "Generated scenes: default, or wide (every condition of docs/SYNTH.md's wide "
-                 "scenes: light tables, coloured light, glare, ID cards, pale objects, cylinders, "
-                 "touching objects, similar coins, objects across an edge or a corner)");
+                 "Generated scenes: default or wide (light tables, coloured light, glare, ID "
+                 "cards, pale objects, cylinders, touching objects, coins; docs/SYNTH.md)");
   sub.add_option("--jobs,-j", args->jobs, "Scenes evaluated in parallel (default 2)");
   sub.add_flag("--per-scene", args->per_scene, "Print one line per scene and per true object");
   sub.add_flag("--verbose,-v", args->verbose, "Print every matched object");

@@ -621,32 +621,27 @@ cv::Vec3f shade(const Ctx& ctx, const cv::Vec3d& d, double u, double v, double i
   cv::Vec3f albedo(40, 40, 40);
   int self = -1;
   bool hit = false;
-  for (size_t i = 0; i < ctx.boxes.size(); ++i) {
-    const cv::Rect2d& r = ctx.boxes[i].in_image;
-    if (iu < r.x || iv < r.y || iu > r.x + r.width || iv > r.y + r.height) continue;
+  // Nearest solid (boxes, then cylinders); `intersect` fills the entry distance and normal.
+  auto try_solid = [&](const cv::Rect2d& r, const cv::Vec3f& solid_albedo, int index,
+                       auto&& intersect) {
+    if (iu < r.x || iv < r.y || iu > r.x + r.width || iv > r.y + r.height) return;
     double t;
     cv::Vec3d n;
-    if (hit_box(ctx.boxes[i], o, d, 0, t, &n) && t < t_best) {
+    if (intersect(t, n) && t < t_best) {
       t_best = t;
       normal = n;
-      albedo = ctx.boxes[i].albedo;
-      self = int(i);
+      albedo = solid_albedo;
+      self = index;
       hit = true;
     }
-  }
-  for (size_t i = 0; i < ctx.cylinders.size(); ++i) {
-    const cv::Rect2d& r = ctx.cylinders[i].bounds.in_image;
-    if (iu < r.x || iv < r.y || iu > r.x + r.width || iv > r.y + r.height) continue;
-    double t;
-    cv::Vec3d n;
-    if (hit_cylinder(ctx.cylinders[i], o, d, 0, t, &n) && t < t_best) {
-      t_best = t;
-      normal = n;
-      albedo = ctx.cylinders[i].albedo;
-      self = int(ctx.boxes.size() + i);
-      hit = true;
-    }
-  }
+  };
+  for (size_t i = 0; i < ctx.boxes.size(); ++i)
+    try_solid(ctx.boxes[i].in_image, ctx.boxes[i].albedo, int(i),
+              [&](double& t, cv::Vec3d& n) { return hit_box(ctx.boxes[i], o, d, 0, t, &n); });
+  for (size_t i = 0; i < ctx.cylinders.size(); ++i)
+    try_solid(
+        ctx.cylinders[i].bounds.in_image, ctx.cylinders[i].albedo, int(ctx.boxes.size() + i),
+        [&](double& t, cv::Vec3d& n) { return hit_cylinder(ctx.cylinders[i], o, d, 0, t, &n); });
   if (d[2] < 0) {
     for (const FlatPrep& f : ctx.flats) {
       const double t = (f.z - o[2]) / d[2];
