@@ -12,6 +12,7 @@
 #include "camruler/eval/measure_tally.h"
 #include "camruler/eval/measure_tally_text.h"
 #include "camruler/io/image_loader.h"
+#include "camruler/io/measure_photo.h"
 #include "camruler/io/scene_truth_json.h"
 #include "camruler/io/synth_gt_json.h"
 #include "camruler/measure/measure_pipeline.h"
@@ -173,23 +174,6 @@ void for_each_scene(int n, int jobs, const std::function<void(int)>& task) {
   for (auto& t : threads) t.join();
 }
 
-// What `camruler measure PHOTO` does with its defaults: photos over 8 megapixels decoded at half
-// size, the report in the original photo's pixels.
-measure::MeasureReport measure_photo_file(const std::string& path, std::string* error) {
-  io::LoadOptions load;
-  load.reduce_above_megapixels = 8.0;
-  auto loaded = io::load_image_reduced(path, load);
-  if (auto* e = std::get_if<io::LoadError>(&loaded)) {
-    *error = e->message;
-    return {};
-  }
-  io::LoadedImage& image = std::get<io::LoadedImage>(loaded);
-  const measure::MeasureOptions options;
-  measure::MeasureReport report = measure::measure_image(image.bgr, options);
-  measure::scale_report_pixels(report, image.reduction, image.original_size);
-  return report;
-}
-
 struct ScoredScene {
   eval::TrueScene truth;
   eval::ReportedScene reported;
@@ -249,12 +233,15 @@ int run_datasets(const EvalArgs& args) {
       }
       s.truth = *truth;
       const std::string image = (files[i].parent_path() / s.truth.name).string();
-      const measure::MeasureReport report = measure_photo_file(image, &error);
-      if (!error.empty()) {
-        s.skipped = image + " (" + error + ")";
+      // What `camruler measure PHOTO` does with its defaults.
+      const io::MeasurePhotoOptions defaults;
+      const auto measured = io::measure_photo_file(image, defaults);
+      if (const auto* e = std::get_if<io::LoadError>(&measured)) {
+        s.skipped = image + " (" + e->message + ")";
         return;
       }
-      s.reported = eval::reported_scene_from_measure(report);
+      s.reported =
+          eval::reported_scene_from_measure(std::get<io::PhotoMeasurement>(measured).report);
       s.score = eval::score_scene(s.truth, s.reported);
     });
     print_scored(scenes, "camruler eval measure --dataset " + dir, args.per_scene);
