@@ -6,6 +6,7 @@
 #include "camruler/io/measure_json.h"
 #include "camruler/io/measure_outputs.h"
 #include "camruler/io/measure_photo.h"
+#include "camruler/measure/box_object.h"
 #include "camruler/measure/measure_pipeline.h"
 
 #include <opencv2/core/utility.hpp>
@@ -39,6 +40,7 @@ struct MeasureArgs {
   std::string detector = "auto";
   int imgsz = 0;
   bool full_resolution = false;
+  std::vector<std::string> boxes;
 };
 
 struct Outcome {
@@ -55,6 +57,8 @@ int exit_code_for(measure::MeasureFailure f) {
     case measure::MeasureFailure::kMultipleReferences:
     case measure::MeasureFailure::kAmbiguousReference:
       return kExitAmbiguous;
+    case measure::MeasureFailure::kInvalidBox:
+      return kExitUsage;
     case measure::MeasureFailure::kInvalidOptions:
       return kExitInput;
     default:
@@ -126,6 +130,10 @@ RunFn setup_measure(CLI::App& sub) {
   sub.add_option("--detector", args->detector, "auto (yolo when --model is given), yolo or none");
   sub.add_option("--imgsz", args->imgsz,
                  "Detector input size, a multiple of 32 (default: the model's)");
+  sub.add_option("--box", args->boxes,
+                 "X,Y,W,H: pixel box around an object on the sheet's plane, on or beside the "
+                 "sheet (e.g. a foot on the floor); repeatable")
+      ->take_all();
   sub.add_flag("--full-resolution", args->full_resolution,
                "Decode photos over 8 megapixels at full size (slower; default: half size)");
   sub.add_option("--focal-px", args->focal_px,
@@ -162,6 +170,15 @@ RunFn setup_measure(CLI::App& sub) {
     options.min_confidence = args->min_confidence;
     if (args->object_height_mm != 0) options.object_height_mm = args->object_height_mm;
     if (args->focal_px != 0) options.focal_px = args->focal_px;
+    for (const std::string& text : args->boxes) {
+      auto box = measure::parse_pixel_box(text);
+      if (!box) {
+        std::cerr << "camruler measure: --box '" << text
+                  << "' is not a box: give X,Y,W,H in pixels, e.g. --box 1200,2400,900,1400.\n";
+        return kExitUsage;
+      }
+      options.object_boxes_in_image.push_back(*box);
+    }
     if (std::string invalid = options.validate(); !invalid.empty()) {
       std::cerr << "camruler measure: " << invalid << ".\n";
       return kExitUsage;

@@ -37,6 +37,8 @@ const char* failure_code(measure::MeasureFailure f) {
       return "invalid_input";
     case measure::MeasureFailure::kAmbiguousReference:
       return "ambiguous_reference";
+    case measure::MeasureFailure::kInvalidBox:
+      return "invalid_box";
   }
   return "error";
 }
@@ -107,7 +109,9 @@ nlohmann::json measure_report_to_json(const measure::MeasureReport& report, Leng
                        {"has_height", o.has_height},
                        {"height_corrected", o.height_corrected},
                        {"touches_image_border", o.touches_image_border},
-                       {"score", round_to(o.score, 0.001)}});
+                       {"score", round_to(o.score, 0.001)},
+                       {"source", measure::object_source_name(o.source)}});
+    if (o.source == measure::ObjectSource::kBox) objects.back()["box"] = o.box_index;
   }
   j["objects"] = objects;
   j["notes"] = report.notes;

@@ -2,6 +2,7 @@
 
 #include "camruler/core/camera_from_homography.h"
 #include "camruler/detect/detector.h"
+#include "camruler/measure/box_object.h"
 #include "camruler/measure/detector_regions.h"
 #include "camruler/measure/disc_reference.h"
 #include "camruler/measure/footprint_correction.h"
@@ -84,12 +85,114 @@ class FixedRandomState {
   uint64_t saved_;
 };
 
+std::string pixel_box_text(const cv::Rect2d& box, double scale) {
+  const auto n = [&](double v) { return std::to_string(long(std::lround(v * scale))); };
+  return n(box.x) + "," + n(box.y) + "," + n(box.width) + "," + n(box.height);
+}
+
+bool outline_leaves_sheet(const std::vector<cv::Point2d>& outline, const ReferenceSpec& ref) {
+  for (const auto& p : outline)
+    if (p.x < 0 || p.y < 0 || p.x > ref.short_mm || p.y > ref.long_mm) return true;
+  return false;
+}
+
+// The user's boxes, each segmented and measured on the reference's plane; a model-free outline
+// whose centre lies in a box is replaced by the box's object. False (and the report failed) for a
+// box outside the photo, off the plane or with nothing in it.
+bool add_boxed_objects(const cv::Mat& bgr, const MeasureOptions& options, MeasureReport& report) {
+  const SheetDetection& sheet = *report.sheet;
+  const cv::Point2d reference_point = reference_centre_in_image(sheet);
+  const double tolerance = 0.5 / options.photo_px_per_px;
+  for (size_t i = 0; i < options.object_boxes_in_image.size(); ++i) {
+    const cv::Rect2d& box = options.object_boxes_in_image[i];
+    const std::string name =
+        "box " + std::to_string(i + 1) + " (" + pixel_box_text(box, options.photo_px_per_px) + ")";
+    const auto fail = [&](const std::string& why) {
+      report.failure = MeasureFailure::kInvalidBox;
+      report.message = name + " " + why;
+      report.objects.clear();
+      return false;
+    };
+    if (box.x < -tolerance || box.y < -tolerance || box.br().x > bgr.cols + tolerance ||
+        box.br().y > bgr.rows + tolerance)
+      return fail(
+          "lies outside the photo (" +
+          pixel_box_text({0, 0, double(bgr.cols), double(bgr.rows)}, options.photo_px_per_px)
+              .substr(4) +
+          " px): give X,Y,W,H inside it");
+    if (std::string problem = box_on_plane_problem(box, sheet.sheet_from_image, reference_point);
+        !problem.empty())
+      return fail(problem);
+    auto measured = measure_object_in_box(bgr, box, sheet);
+    if (auto* why = std::get_if<std::string>(&measured)) return fail(*why);
+    ObjectMeasurement o = std::get<ObjectMeasurement>(std::move(measured));
+    o.source = ObjectSource::kBox;
+    o.box_index = int(i) + 1;
+    o.overhangs_sheet =
+        !sheet.is_disc && outline_leaves_sheet(o.outline_in_sheet, report.reference);
+    std::erase_if(report.objects, [&](const ObjectMeasurement& other) {
+      return other.source == ObjectSource::kSegmented && box.contains(other.center_in_image);
+    });
+    report.objects.push_back(std::move(o));
+  }
+  return true;
+}
+
+// Every point `stride`-th point, so that at most `limit` remain.
+void thin_evenly(std::vector<cv::Point2d>& points, size_t limit) {
+  if (points.size() <= limit) return;
+  const size_t stride = (points.size() + limit - 1) / limit;
+  size_t kept = 0;
+  for (size_t i = 0; i < points.size(); i += stride) points[kept++] = points[i];
+  points.resize(kept);
+}
+
+// Keeps a report within kMaxObjects objects and kMaxOutlinePoints points per outline.
+void bound_report(MeasureReport& report) {
+  if (report.objects.size() > kMaxObjects) {
+    std::stable_sort(
+        report.objects.begin(), report.objects.end(),
+        [](const auto& a, const auto& b) { return a.metrics.area_mm2 > b.metrics.area_mm2; });
+    report.notes.push_back(std::to_string(report.objects.size()) +
+                           " objects were found: only the " + std::to_string(kMaxObjects) +
+                           " largest are reported");
+    report.objects.resize(kMaxObjects);
+  }
+  for (auto& o : report.objects) {
+    thin_evenly(o.contour_in_image, kMaxOutlinePoints);
+    thin_evenly(o.outline_in_sheet, kMaxOutlinePoints);
+  }
+}
+
+// Reading order on the sheet: top to bottom in 20 mm bands, then left to right; ids from 1.
+void number_in_reading_order(std::vector<ObjectMeasurement>& objects) {
+  std::sort(objects.begin(), objects.end(), [](const auto& a, const auto& b) {
+    const int ba = int(a.center_in_sheet.y / 20), bb = int(b.center_in_sheet.y / 20);
+    return ba != bb ? ba < bb : a.center_in_sheet.x < b.center_in_sheet.x;
+  });
+  for (size_t i = 0; i < objects.size(); ++i) objects[i].id = int(i) + 1;
+}
+
 }  // namespace
+
+const char* object_source_name(ObjectSource source) {
+  switch (source) {
+    case ObjectSource::kSegmented:
+      return "segmented";
+    case ObjectSource::kDetector:
+      return "detector";
+    case ObjectSource::kBox:
+      return "box";
+  }
+  return "segmented";
+}
 
 void scale_option_pixels(MeasureOptions& options, double factor) {
   options.photo_px_per_px /= factor;
   options.reference.disc_at_x_px *= factor;
   options.reference.disc_at_y_px *= factor;
+  for (auto& box : options.object_boxes_in_image)
+    box = cv::Rect2d(box.x * factor, box.y * factor, box.width * factor, box.height * factor);
 }
 
 void scale_report_pixels(MeasureReport& report, double factor, cv::Size original_size) {
@@ -128,6 +231,17 @@ std::string MeasureOptions::validate() const {
     return "the focal length in pixels must be positive";
   if (!(min_object_area_mm2 >= 0 && std::isfinite(min_object_area_mm2)))
     return "the smallest object area must be zero or more";
+  if (object_boxes_in_image.size() > kMaxBoxes)
+    return "at most " + std::to_string(kMaxBoxes) + " boxes can be measured in one photo";
+  for (size_t i = 0; i < object_boxes_in_image.size(); ++i) {
+    const cv::Rect2d& b = object_boxes_in_image[i];
+    const double min_side = kMinBoxSidePx / photo_px_per_px;
+    if (!(b.width >= min_side && b.height >= min_side) ||
+        !std::isfinite(b.x + b.y + b.width + b.height))
+      return "box " + std::to_string(i + 1) +
+             " is degenerate: its width and height must be at least " +
+             std::to_string(int(kMinBoxSidePx)) + " px";
+  }
   return "";
 }
 
@@ -151,7 +265,14 @@ MeasureReport measure_image(const cv::Mat& bgr, const MeasureOptions& options) {
     report.message = std::move(invalid);
     return report;
   }
-  if (options.reference.is_disc()) return measure_with_disc(bgr, options);  // scale only
+  if (options.reference.is_disc()) {  // scale only
+    report = measure_with_disc(bgr, options);
+    if (report.ok() && add_boxed_objects(bgr, options, report)) {
+      bound_report(report);
+      number_in_reading_order(report.objects);
+    }
+    return report;
+  }
   SheetDetectorOptions sheet_options;
   sheet_options.reference = options.reference;
   sheet_options.min_confidence = options.min_confidence;
@@ -217,12 +338,9 @@ MeasureReport measure_image(const cv::Mat& bgr, const MeasureOptions& options) {
   // A detector labels the outlines it recognises and adds the objects beside the sheet.
   if (options.detector)
     apply_detections(bgr, options.detector->detect(bgr), options.reference_class_names, report);
-  // Reading order on the sheet: top to bottom in 20 mm bands, then left to right.
-  std::sort(report.objects.begin(), report.objects.end(), [](const auto& a, const auto& b) {
-    const int ba = int(a.center_in_sheet.y / 20), bb = int(b.center_in_sheet.y / 20);
-    return ba != bb ? ba < bb : a.center_in_sheet.x < b.center_in_sheet.x;
-  });
-  for (size_t i = 0; i < report.objects.size(); ++i) report.objects[i].id = int(i) + 1;
+  if (!add_boxed_objects(bgr, options, report)) return report;
+  bound_report(report);
+  number_in_reading_order(report.objects);
   if (options.method == MeasureMethod::kBbox)
     report.notes.push_back(
         "bbox method (the A4 paper): axis-aligned boxes and per-axis scale "

@@ -36,6 +36,9 @@ struct MeasureOptions {
   std::optional<double> object_height_mm;  // corrects the footprint of objects with height
   std::optional<double> focal_px;          // e.g. from EXIF; else estimated from the sheet
   double min_object_area_mm2 = 15.0;       // smaller blobs are ignored as dirt
+  // Boxes (photo px as measured, see photo_px_per_px) around objects on the reference's plane,
+  // on or beside the sheet: each is segmented inside its box and measured (at most kMaxBoxes).
+  std::vector<cv::Rect2d> object_boxes_in_image;
   // Optional detector (not owned): when set, its boxes seed the object regions and a two-class
   // model may find the sheet; nullptr: model-free segmentation.
   detect::Detector* detector = nullptr;
@@ -50,6 +53,20 @@ struct MeasureOptions {
 };
 
 inline constexpr double kMaxObjectHeightMm = 2000.0;  // taller is not an object on a table
+inline constexpr size_t kMaxBoxes = 16;
+inline constexpr double kMinBoxSidePx = 8;  // in the photo's pixels
+// Bounds on what a report holds, whatever the photo: the largest objects are kept, and longer
+// outlines are thinned evenly (a few thousand points follow any outline to a fraction of a pixel).
+inline constexpr size_t kMaxObjects = 500;
+inline constexpr size_t kMaxOutlinePoints = 4000;
+
+// Where an object's outline came from.
+enum class ObjectSource {
+  kSegmented,  // the model-free segmentation of the sheet
+  kDetector,   // a detector's box (--model) beside the sheet
+  kBox,        // a box the user drew (--box)
+};
+const char* object_source_name(ObjectSource source);
 
 struct ObjectMeasurement {
   int id = 0;                                 // 1-based, in reading order
@@ -66,6 +83,8 @@ struct ObjectMeasurement {
   bool height_corrected = false;              // footprint corrected with object_height_mm
   bool touches_image_border = false;          // may be cut off: dimensions are a lower bound
   double score = 1.0;                         // detector confidence, 1 for model-free
+  ObjectSource source = ObjectSource::kSegmented;
+  int box_index = 0;  // kBox: which of options.object_boxes_in_image, 1-based
 };
 
 enum class MeasureFailure {
@@ -76,6 +95,7 @@ enum class MeasureFailure {
   kPartialReference,
   kInvalidOptions,
   kAmbiguousReference,  // several candidates (coins) and nothing says which is the reference
+  kInvalidBox,          // a box outside the photo, off the reference's plane, or empty
 };
 
 struct MeasureReport {

@@ -5,6 +5,7 @@
 #include "camruler/io/image_loader.h"
 #include "camruler/io/measure_json.h"
 #include "camruler/io/measure_photo.h"
+#include "camruler/measure/box_object.h"
 
 #include <charconv>
 #include <cmath>
@@ -93,6 +94,17 @@ std::variant<MeasureRequest, ApiReply> parse_measure_fields(
       request.options.min_confidence = *gate;
       if (auto invalid = request.options.validate(); !invalid.empty())
         return bad_field(key, "is out of range: " + invalid + ".");
+    } else if (key == "boxes") {
+      // "X,Y,W,H;X,Y,W,H" in photo pixels: objects beside the sheet, on its plane.
+      for (size_t start = 0; start < value.size();) {
+        const size_t end = std::min(value.find(';', start), value.size());
+        auto box = measure::parse_pixel_box(std::string_view(value).substr(start, end - start));
+        if (!box) return bad_field(key, "must be boxes X,Y,W,H in pixels, separated by ';'.");
+        request.options.object_boxes_in_image.push_back(*box);
+        start = end + 1;
+      }
+      if (auto invalid = request.options.validate(); !invalid.empty())
+        return bad_field(key, "is out of range: " + invalid + ".");
     } else if (key == "full_resolution") {
       if (value != "0" && value != "1" && value != "true" && value != "false")
         return bad_field(key, "must be 0 or 1.");
@@ -101,7 +113,7 @@ std::variant<MeasureRequest, ApiReply> parse_measure_fields(
       return api_error(400, "bad_field",
                        "Unknown field '" + key +
                            "'; accepted: image, reference, units, method, detector, "
-                           "object_height_mm, min_confidence, full_resolution.");
+                           "object_height_mm, min_confidence, boxes, full_resolution.");
     }
   }
   if (detector_choice == "model" && !have_detector)
@@ -130,6 +142,9 @@ std::string measure_failure_hint(measure::MeasureFailure failure) {
              "view.";
     case MeasureFailure::kInvalidOptions:
       return "Check the reference, units and method.";
+    case MeasureFailure::kInvalidBox:
+      return "Draw the box around one object lying on the same floor or table as the sheet, "
+             "inside the photo.";
     case MeasureFailure::kAmbiguousReference:
       return "Click the coin that is the reference (or give its position after the diameter, "
              "e.g. disc:24.26@left).";
@@ -158,7 +173,10 @@ UploadHandler make_measure_handler(MeasureServiceOptions options) {
     const measure::MeasureReport& report = std::get<io::PhotoMeasurement>(measured).report;
     ApiReply reply{200, io::measure_report_to_json(report, request.unit, upload.name)};
     if (!report.ok()) {
-      reply.status = report.failure == measure::MeasureFailure::kInvalidOptions ? 400 : 422;
+      reply.status = report.failure == measure::MeasureFailure::kInvalidOptions ||
+                             report.failure == measure::MeasureFailure::kInvalidBox
+                         ? 400
+                         : 422;
       nlohmann::json& error = reply.body["error"];
       if (!error.is_object()) error = {{"code", "measure_failed"}, {"message", report.message}};
       error["status"] = reply.status;
