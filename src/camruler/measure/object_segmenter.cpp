@@ -232,11 +232,16 @@ struct EnclosedRegions {
 };
 
 EnclosedRegions sort_enclosed(const cv::Mat& enclosed, const cv::Mat& shadow_like,
-                              const cv::Mat& objects, double large_area_px) {
+                              const cv::Mat& objects, const cv::Mat& on_sheet,
+                              double large_area_px) {
   cv::Mat labels, stats, centroids;
   const int count = cv::connectedComponentsWithStats(enclosed, labels, stats, centroids, 8, CV_32S);
   cv::Mat near_objects;
   cv::dilate(objects, near_objects, cv::Mat());
+  // A grey region at the sheet's edge is the shadow of something off the sheet.
+  cv::Mat sheet_edge;
+  cv::dilate(~on_sheet, sheet_edge, cv::Mat(), cv::Point(-1, -1), 2);
+  std::vector<bool> at_edge(size_t(count), false);
   std::vector<int> shadowed(size_t(count), 0);
   std::vector<bool> touches(size_t(count), false);
   for (int y = 0; y < labels.rows; ++y) {
@@ -247,6 +252,7 @@ EnclosedRegions sort_enclosed(const cv::Mat& enclosed, const cv::Mat& shadow_lik
       if (l[x] == 0) continue;
       if (s[x]) ++shadowed[size_t(l[x])];
       if (n[x]) touches[size_t(l[x])] = true;
+      if (sheet_edge.at<uchar>(y, x)) at_edge[size_t(l[x])] = true;
     }
   }
   enum Kind : uchar { kDrop = 0, kOwn = 1, kShadow = 2 };
@@ -257,7 +263,7 @@ EnclosedRegions sort_enclosed(const cv::Mat& enclosed, const cv::Mat& shadow_lik
       kind[size_t(label)] = kOwn;
     else if (touches[size_t(label)])
       kind[size_t(label)] = kShadow;
-    else if (area >= large_area_px)
+    else if (area >= large_area_px && !at_edge[size_t(label)])
       kind[size_t(label)] = kOwn;
   }
   EnclosedRegions out{cv::Mat::zeros(enclosed.size(), CV_8U),
@@ -296,12 +302,42 @@ cv::Mat coarse_objects(const cv::Mat& bgr, const PlaneHomography& sheet_from_ima
     const double ppm = scene.grid.px_per_mm;
     const EnclosedRegions regions =
         sort_enclosed((enclosed_coarse > 127) & scene.on_sheet, scene.shadow_like, colour,
-                      10 * options.min_object_area_mm2 * ppm * ppm);
+                      scene.on_sheet, 10 * options.min_object_area_mm2 * ppm * ppm);
     colour |= regions.own | regions.shadow;
     scene.shadow_like &= ~regions.own;
   }
   cv::morphologyEx(colour, colour, cv::MORPH_CLOSE, k3);
   return colour;
+}
+
+// A region inside another object's outline is part of that object (a print on a box that grew
+// onto the table past it, a fragment of its top face): only the outer outline is an object.
+std::vector<SegmentedObject> without_nested(std::vector<SegmentedObject> objects) {
+  std::vector<std::vector<cv::Point2f>> outlines;
+  std::vector<double> areas;
+  for (const auto& o : objects) {
+    outlines.emplace_back(o.outline_in_sheet.begin(), o.outline_in_sheet.end());
+    areas.push_back(cv::contourArea(outlines.back()));
+  }
+  auto inside = [&](size_t inner, size_t outer) {
+    if (areas[inner] >= areas[outer]) return false;
+    size_t in = 0;
+    for (const auto& p : outlines[inner])
+      in += cv::pointPolygonTest(outlines[outer], p, false) >= 0;
+    const cv::Moments mo = cv::moments(outlines[inner]);
+    const bool centre_inside =
+        mo.m00 > 0 && cv::pointPolygonTest(
+                          outlines[outer],
+                          cv::Point2f(float(mo.m10 / mo.m00), float(mo.m01 / mo.m00)), false) >= 0;
+    return centre_inside || in >= 0.6 * double(outlines[inner].size());
+  };
+  std::vector<SegmentedObject> kept;
+  for (size_t i = 0; i < objects.size(); ++i) {
+    bool nested = false;
+    for (size_t j = 0; j < objects.size() && !nested; ++j) nested = j != i && inside(i, j);
+    if (!nested) kept.push_back(std::move(objects[i]));
+  }
+  return kept;
 }
 
 }  // namespace
@@ -467,7 +503,7 @@ std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,
     for (const auto& p : outline) object.outline_in_sheet.push_back(fine.to_sheet(p));
     objects.push_back(std::move(object));
   }
-  return objects;
+  return without_nested(std::move(objects));
 }
 
 }  // namespace camruler::measure

@@ -59,30 +59,47 @@ cv::Mat regions_enclosed_by_edges(const cv::Mat& luma_ratio, const cv::Mat& on_s
 
   cv::Mat labels, stats, centroids;
   const int count = cv::connectedComponentsWithStats(~barrier, labels, stats, centroids, 4, CV_32S);
-  // Regions that reach the edge of the sheet are the paper around the objects.
+  // Regions that reach the edge of the sheet are the paper around the objects, unless they are
+  // small and unlike paper: a pale object lying across the sheet's edge.
   cv::Mat off_sheet_ring;
   cv::dilate(~on_sheet, off_sheet_ring, gap_kernel, cv::Point(-1, -1), 2);
-  std::vector<bool> is_paper(size_t(count), false);
-  is_paper[0] = true;
+  std::vector<bool> reaches_edge(size_t(count), false);
+  std::vector<double> unlike_paper(size_t(count), 0.0);
+  reaches_edge[0] = true;
   for (int y = 0; y < labels.rows; ++y) {
     const int* l = labels.ptr<int>(y);
     const uchar* r = off_sheet_ring.ptr<uchar>(y);
-    for (int x = 0; x < labels.cols; ++x)
-      if (r[x]) is_paper[size_t(l[x])] = true;
+    const float* v = luma_ratio.ptr<float>(y);
+    for (int x = 0; x < labels.cols; ++x) {
+      if (r[x]) reaches_edge[size_t(l[x])] = true;
+      unlike_paper[size_t(l[x])] += std::abs(1.0 - v[x]);
+    }
   }
   const double min_area_px = options.min_area_mm2 * px_per_mm * px_per_mm;
+  const double sheet_area_px = cv::countNonZero(on_sheet);
   cv::Mat enclosed = cv::Mat::zeros(luma_ratio.size(), CV_8U);
   std::vector<uchar> keep(size_t(count), 0);
-  for (int label = 1; label < count; ++label)
-    keep[size_t(label)] =
-        !is_paper[size_t(label)] && stats.at<int>(label, cv::CC_STAT_AREA) >= min_area_px / 2;
+  for (int label = 1; label < count; ++label) {
+    const double area = stats.at<int>(label, cv::CC_STAT_AREA);
+    const bool paper = reaches_edge[size_t(label)] &&
+                       (area > 0.25 * sheet_area_px ||
+                        unlike_paper[size_t(label)] < options.min_unlike_paper * area);
+    keep[size_t(label)] = !paper && area >= min_area_px / 2;
+  }
   for (int y = 0; y < labels.rows; ++y) {
     const int* l = labels.ptr<int>(y);
     uchar* e = enclosed.ptr<uchar>(y);
     for (int x = 0; x < labels.cols; ++x) e[x] = keep[size_t(l[x])] ? 255 : 0;
   }
-  // Give back the edge band the barrier took from each region.
+  // Give back the edge band the barrier took from each region, out to the outline's outermost
+  // edge pixels (a dark rim round a white card has an edge on either side).
   cv::dilate(enclosed, out, gap_kernel);
+  cv::Mat reach;
+  cv::dilate(enclosed, reach,
+             cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * gap + 5, 2 * gap + 5)));
+  out |= edges & reach;
+  cv::morphologyEx(out, out, cv::MORPH_CLOSE,
+                   cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(3, 3)));
   out &= on_sheet;
   cv::Mat filled_labels;
   const int filled =
