@@ -201,10 +201,14 @@ TEST_F(MeasureApiTest, BadFieldsAreNamedIn400s) {
 TEST_F(MeasureApiTest, UndecodableImagesAreRefused) {
   start();
   const std::string jpeg = scene(102).jpeg;
+  // A JPEG cut in half decodes (its missing rows grey) and the reply says it was truncated;
+  // whether it measures depends on what the missing half held.
   auto cut = post(jpeg.substr(0, jpeg.size() / 2));
   ASSERT_TRUE(cut);
-  EXPECT_EQ(cut->status, 400);
-  EXPECT_EQ(json::parse(cut->body)["error"]["code"], "truncated_image");
+  EXPECT_TRUE(cut->status == 200 || cut->status == 422) << cut->status;
+  const json cut_reply = json::parse(cut->body);
+  EXPECT_EQ(cut_reply["image"]["truncated"], true) << cut->body.substr(0, 300);
+  EXPECT_NE(cut_reply["notes"].dump().find("truncated"), std::string::npos);
   // PNG magic, zero size in the header, no image after it.
   auto garbage = post(std::string("\x89PNG\r\n\x1A\n", 8) + std::string(200, '\0'), {}, "x.png");
   ASSERT_TRUE(garbage);

@@ -54,6 +54,7 @@ nlohmann::json measure_report_to_json(const measure::MeasureReport& report, Leng
   j["image"] = {{"name", image_name},
                 {"width", report.image_size.width},
                 {"height", report.image_size.height}};
+  if (report.image_truncated) j["image"]["truncated"] = true;
   j["units"] = std::string(unit_suffix(unit));
   j["method"] = measure::method_name(report.method);
   json ref = {{"type", report.reference.name},

@@ -28,6 +28,8 @@ std::variant<PhotoMeasurement, LoadError> measure_photo(const std::vector<uint8_
   result.report = measure::measure_image(image.bgr, measure);
   measure::scale_report_pixels(result.report, image.reduction, image.original_size);
   if (exif) result.report.notes.push_back(exif_focal_note(*exif));
+  result.report.image_truncated = image.truncated;
+  if (image.truncated) result.report.notes.push_back(image.truncation_note);
   if (image.reduction != 1)
     result.report.notes.push_back(
         "measured on the photo decoded at half size (over 8 megapixels); full resolution "

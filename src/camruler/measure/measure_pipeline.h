@@ -110,6 +110,7 @@ struct MeasureReport {
   // user can pick one (ambiguous_reference) by its position.
   std::vector<std::pair<cv::Point2d, double>> discs_found;
   cv::Size image_size;
+  bool image_truncated = false;    // the file ended early: what it held was measured (set by io)
   double mm_per_px_at_center = 0;  // local scale at the sheet centre
   bool ok() const { return failure == MeasureFailure::kNone; }
 };
