@@ -24,6 +24,7 @@ struct DatasetSynthArgs {
   uint64_t seed = 1;
   std::string size = "640x480";
   bool augment_val_test = false;
+  std::string kind = "default";
 };
 
 bool write_text(const std::filesystem::path& path, const std::string& text) {
@@ -51,6 +52,12 @@ int run_dataset_synth(const DatasetSynthArgs& a) {
   options.height = h;
   options.seed = a.seed;
   options.augment_val_test = a.augment_val_test;
+  const auto kind = synth::parse_scene_kind(a.kind);
+  if (!kind) {
+    std::cerr << "camruler dataset synth: --kind must be default or wide.\n";
+    return kExitUsage;
+  }
+  options.kind = *kind;
 
   const fs::path root(a.out);
   std::error_code ec;
@@ -103,6 +110,8 @@ RunFn setup_dataset_synth(CLI::App& sub) {
   sub.add_option("--size", a->size, "Image size WIDTHxHEIGHT")->capture_default_str();
   sub.add_flag("--augment-val-test", a->augment_val_test,
                "Augment val/test images too (default: clean renders)");
+  sub.add_option("--kind", a->kind, "Scenes: default or wide (docs/SYNTH.md)")
+      ->capture_default_str();
   return [a] { return run_dataset_synth(*a); };
 }
 

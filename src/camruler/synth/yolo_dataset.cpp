@@ -65,7 +65,7 @@ LabelledImage render_labelled(const YoloDatasetOptions& options, uint64_t scene_
   RandomSceneOptions scene_options;
   scene_options.width = options.width;
   scene_options.height = options.height;
-  SceneSpec spec = random_scene(scene_options, scene_seed);
+  SceneSpec spec = scene_of_kind(options.kind, scene_options, scene_seed);
   spec.supersample = options.supersample;
   spec.jpeg_quality = 0;  // written once, by the caller
   return labelled_from_scene(render_scene(spec));

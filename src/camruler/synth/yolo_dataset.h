@@ -7,6 +7,8 @@
 //   std::string label_file = camruler::synth::yolo_label_text(image);
 #pragma once
 
+#include "camruler/synth/wide_scene.h"
+
 #include <opencv2/core.hpp>
 
 #include <cstdint>
@@ -92,6 +94,7 @@ struct YoloDatasetOptions {
   uint64_t seed = 1;
   int supersample = 1;            // renderer anti-aliasing (1 is plenty for detector training)
   bool augment_val_test = false;  // val/test images are clean renders unless set
+  SceneKind kind = SceneKind::kDefault;  // wide: the conditions of wide_scene.h
   YoloAugmentOptions augment;
 };
 
