@@ -97,10 +97,10 @@ class HttpEdgeTest : public ::testing::Test {
     return log_;
   }
 
-  std::unique_ptr<RunningServer> server_;
   std::atomic<int> handled_{0};
   std::mutex log_mutex_;
   std::string log_;
+  std::unique_ptr<RunningServer> server_;  // last: stopped before what its handlers write to
 };
 
 bool has_status(const std::string& answer, int status) {

@@ -357,6 +357,7 @@ void HttpEdge::Impl::edge_loop() {
   std::lock_guard lock(mutex);
   for (const int fd : adopted) ::close(fd);
   for (const Handback& h : handed_back) ::close(h.fd);
+  open -= int(handed_back.size());
   adopted.clear();
   handed_back.clear();
   edge_gone = true;
@@ -366,6 +367,7 @@ void HttpEdge::Impl::hand_back(int fd, const std::string& peer_ip) {
   std::lock_guard lock(mutex);
   if (edge_gone) {
     ::close(fd);
+    --open;
     return;
   }
   handed_back.push_back({fd, peer_ip});
