@@ -219,8 +219,10 @@ TEST_P(CliMeasureAbsurdOption, IsAUsageError) {
 INSTANTIATE_TEST_SUITE_P(Options, CliMeasureAbsurdOption,
                          ::testing::Values("--units km", "--reference a9", "--min-confidence 2",
                                            "--jobs 0", "--method foo", "--object-height -5",
-                                           "--jobs many", "--reference disc:-3",
-                                           "--no-such-option"));
+                                           "--jobs many", "--reference disc:-3", "--no-such-option",
+                                           "--reference 5000x7071", "--reference disc:20@middle",
+                                           "--box 1,2,3", "--box 10,10,4,100",
+                                           "--box 5000,5000,100,100"));
 
 TEST(CliMeasureBadInput, BatchGoesOnAfterABadFile) {
   const fs::path dir = temp_dir();
@@ -249,3 +251,31 @@ TEST(CliMeasureBadInput, UnwritableOutput) {
 }
 
 }  // namespace
+
+// The same photos give byte-identical JSON with one job or two, run after run: every random draw
+// (GrabCut, k-means) starts from the same state for each photo, whichever thread measures it.
+TEST(CliMeasureDeterminism, SameJsonForAnyJobsAndEveryRun) {
+  const fs::path dir = temp_dir();
+  std::string names;
+  for (uint64_t seed = 1; seed <= 4; ++seed) {
+    synth::RandomSceneOptions options;
+    options.width = 1200;
+    options.height = 900;
+    synth::SceneSpec spec = synth::random_scene(options, seed);
+    spec.supersample = 1;
+    const std::string name = "scene" + std::to_string(seed) + ".png";
+    write_scene(spec, dir / name);
+    names += " " + name;
+  }
+  std::string first;
+  for (const char* jobs : {"1", "2", "2", "1"}) {
+    const RunResult r = run(dir, "measure" + names + " --jobs " + jobs + " --json out.json");
+    ASSERT_TRUE(r.code == kExitOk || r.code == kExitPartial) << r.err;
+    const std::string json = slurp(dir / "out.json");
+    ASSERT_GT(json.size(), 1000u);
+    if (first.empty())
+      first = json;
+    else
+      EXPECT_TRUE(json == first) << "--jobs " << jobs << " gave different JSON";
+  }
+}
