@@ -111,7 +111,8 @@ RunFn setup_measure(CLI::App& sub) {
   sub.add_option("images", args->images, "Photos (JPEG, PNG, ...) with the reference in view")
       ->required();
   sub.add_option("--reference,-r", args->reference,
-                 "a4 (default), a3, a5, letter, legal, card, WxH in mm, or disc:DIAMETER_MM");
+                 "a4 (default), a3, a5, letter, legal, card, WxH in mm, or disc:DIAMETER_MM[@POSITION] "
+                 "(POSITION: left, right, top, bottom, top-left, ..., largest, smallest or X,Y)");
   sub.add_option("--units,-u", args->units, "mm (default), cm or in");
   sub.add_option("--method", args->method,
                  "plane (perspective-correct, default) or bbox (the A4 paper's)");
