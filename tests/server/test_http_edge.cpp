@@ -15,55 +15,9 @@
 namespace camruler::server {
 namespace {
 
+using OpenConnection = testing::LoopbackConnection;
 using testing::raw_exchange;
 using testing::RunningServer;
-
-// A connection that stays open until destroyed, for clients that never finish.
-class OpenConnection {
- public:
-  explicit OpenConnection(int port) {
-    fd_ = ::socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in addr{};
-    addr.sin_family = AF_INET;
-    addr.sin_port = htons(uint16_t(port));
-    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (::connect(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
-      ::close(fd_);
-      fd_ = -1;
-    }
-    timeval tv{20, 0};
-    ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-  }
-  ~OpenConnection() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  OpenConnection(const OpenConnection&) = delete;
-  OpenConnection& operator=(const OpenConnection&) = delete;
-  bool ok() const { return fd_ >= 0; }
-  void send(const std::string& bytes) {
-    [[maybe_unused]] ssize_t n = ::send(fd_, bytes.data(), bytes.size(), MSG_NOSIGNAL);
-  }
-  // What one receive returns (waiting up to 20 s).
-  std::string receive_some() {
-    char buffer[4096];
-    const ssize_t n = ::recv(fd_, buffer, sizeof buffer, 0);
-    return n > 0 ? std::string(buffer, size_t(n)) : std::string();
-  }
-  // Everything the server sends until it closes (or 20 s pass).
-  std::string answer() {
-    std::string out;
-    char buffer[4096];
-    for (;;) {
-      const ssize_t n = ::recv(fd_, buffer, sizeof buffer, 0);
-      if (n <= 0) break;
-      out.append(buffer, size_t(n));
-    }
-    return out;
-  }
-
- private:
-  int fd_ = -1;
-};
 
 class HttpEdgeTest : public ::testing::Test {
  protected:

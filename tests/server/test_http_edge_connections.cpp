@@ -1,6 +1,7 @@
 // HttpEdge on its own, over socket pairs (no port, no cpp-httplib): what a worker is handed, what
 // stop() finishes, and many connections at once from several threads.
 #include "camruler/server/http_edge.h"
+#include "server_test_util.h"
 
 #include <gtest/gtest.h>
 #include <sys/socket.h>
@@ -58,13 +59,7 @@ int connect_pair(HttpEdge& edge) {
 
 std::string exchange(int fd, const std::string& request) {
   [[maybe_unused]] ssize_t n = ::send(fd, request.data(), request.size(), MSG_NOSIGNAL);
-  std::string answer;
-  char buffer[4096];
-  for (;;) {
-    const ssize_t got = ::recv(fd, buffer, sizeof buffer, 0);
-    if (got <= 0) break;
-    answer.append(buffer, size_t(got));
-  }
+  std::string answer = testing::read_until_closed(fd);
   ::close(fd);
   return answer;
 }
