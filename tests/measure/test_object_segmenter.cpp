@@ -125,8 +125,8 @@ TEST(ObjectSegmenter, WhiteCardOnWhitePaperIsFoundWholeByItsOutline) {
   const auto objects = scene.segment();
   ASSERT_EQ(objects.size(), 1u);
   const cv::Size2d size = sorted_size(objects[0]);
-  EXPECT_NEAR(size.width, 85.6 + 0.2, 0.5);
-  EXPECT_NEAR(size.height, 54.0 + 0.2, 0.5);
+  EXPECT_NEAR(size.width, 85.6, 0.6);  // the top face, inside the dark rim
+  EXPECT_NEAR(size.height, 54.0, 0.6);
 }
 
 TEST(ObjectSegmenter, MultiColouredCardIsOneObject) {

@@ -20,6 +20,8 @@ constexpr double kMaxCoarsePixels = 4e6;
 constexpr double kMaxEdgePixels = 8e6;
 constexpr double kMaxFinePixels = 16e6;
 constexpr double kMinCoarsePxPerMm = 0.25;
+// Outlines of pale objects are searched for only in photos with this many pixels per sheet mm.
+constexpr double kMinEdgePhotoPxPerMm = 3.0;
 
 // Grid that maps sheet mm to pixels: u = (x - origin_mm.x) * px_per_mm.
 struct Grid {
@@ -220,7 +222,6 @@ cv::Mat pale_outline_mask(const cv::Mat& fine_rect, const cv::Mat& fine_paper,
 struct CoarseScene {
   Grid grid;
   cv::Mat rect, on_sheet, diff, object_mask, shadow_like;
-  cv::Rect inner;
 };
 
 // The regions an outline encloses, sorted: `own` are not mostly shadow-coloured; a mostly
@@ -288,7 +289,13 @@ cv::Mat coarse_objects(const cv::Mat& bgr, const PlaneHomography& sheet_from_ima
   const cv::Mat k3 = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(3, 3));
   cv::morphologyEx(colour, colour, cv::MORPH_OPEN, k3);
   // Pale objects: outlines found on a grid twice as fine, where the thin edge lines still show.
-  if (auto edge_grid = sheet_grid(W, H, margin_mm, 2 * scene.grid.px_per_mm, kMaxEdgePixels)) {
+  // A photo too coarse to resolve them blurs handwriting into closed loops instead.
+  const double photo_px_per_mm =
+      1.0 / sheet_from_image.inverse().local_scale(cv::Point2d(W / 2, H / 2));
+  const auto edge_grid = photo_px_per_mm >= kMinEdgePhotoPxPerMm
+                             ? sheet_grid(W, H, margin_mm, 2 * scene.grid.px_per_mm, kMaxEdgePixels)
+                             : std::nullopt;
+  if (edge_grid) {
     const cv::Mat edge_rect = warp(bgr, sheet_from_image, *edge_grid);
     const cv::Mat paper =
         illumination.render(edge_grid->size, edge_grid->px_per_mm, edge_grid->origin_mm);

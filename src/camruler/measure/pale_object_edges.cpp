@@ -84,22 +84,19 @@ cv::Mat regions_enclosed_by_edges(const cv::Mat& luma_ratio, const cv::Mat& on_s
     const bool paper = reaches_edge[size_t(label)] &&
                        (area > 0.25 * sheet_area_px ||
                         unlike_paper[size_t(label)] < options.min_unlike_paper * area);
-    keep[size_t(label)] = !paper && area >= min_area_px / 2;
+    // Loops of handwriting and boxes drawn on the sheet enclose small regions of bare paper.
+    const bool drawn_loop = unlike_paper[size_t(label)] < options.paper_like_departure * area &&
+                            area < options.min_paper_like_area_mm2 * px_per_mm * px_per_mm;
+    keep[size_t(label)] = !paper && !drawn_loop && area >= min_area_px / 2;
   }
   for (int y = 0; y < labels.rows; ++y) {
     const int* l = labels.ptr<int>(y);
     uchar* e = enclosed.ptr<uchar>(y);
     for (int x = 0; x < labels.cols; ++x) e[x] = keep[size_t(l[x])] ? 255 : 0;
   }
-  // Give back the edge band the barrier took from each region, out to the outline's outermost
-  // edge pixels (a dark rim round a white card has an edge on either side).
+  // Give back the edge band the barrier took from each region: it then ends one pixel short of
+  // the outline's innermost edge pixels.
   cv::dilate(enclosed, out, gap_kernel);
-  cv::Mat reach;
-  cv::dilate(enclosed, reach,
-             cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * gap + 5, 2 * gap + 5)));
-  out |= edges & reach;
-  cv::morphologyEx(out, out, cv::MORPH_CLOSE,
-                   cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(3, 3)));
   out &= on_sheet;
   cv::Mat filled_labels;
   const int filled =
