@@ -128,6 +128,37 @@ TEST_F(MeasureApiTest, TheJsonIsExactlyWhatTheCliWrites) {
   EXPECT_EQ(json::parse(res->body), cli);
 }
 
+// The page's corner drag: the sheet's corners sent back (here the ones found) measure the same
+// objects without a search; malformed corners are a 400 naming the field.
+TEST_F(MeasureApiTest, GivenCornersMeasureWithoutASearch) {
+  start();
+  const Scene& s = scene(102);
+  auto found = post(s.jpeg);
+  ASSERT_TRUE(found);
+  ASSERT_EQ(found->status, 200);
+  const json a = json::parse(found->body);
+  std::string corners;
+  for (const json& c : a["reference"]["corners_px"])
+    corners += (corners.empty() ? "" : ";") + std::to_string(c[0].get<double>()) + "," +
+               std::to_string(c[1].get<double>());
+  auto given = post(s.jpeg, {{"corners", corners}, {"min_confidence", "0.99"}});
+  ASSERT_TRUE(given);
+  ASSERT_EQ(given->status, 200) << given->body.substr(0, 300);
+  const json b = json::parse(given->body);
+  EXPECT_EQ(b["reference"]["confidence"], 1.0);
+  ASSERT_EQ(b["objects"].size(), a["objects"].size());
+  for (size_t i = 0; i < a["objects"].size(); ++i)
+    EXPECT_NEAR(b["objects"][i]["length"].get<double>(), a["objects"][i]["length"].get<double>(),
+                0.3);
+  for (const char* bad :
+       {"1,2;3,4;5,6", "0,0;0,0;0,0;0,0", "a,b;1,2;3,4;5,6", "1,2;3,4;5,6;7,8;9,9"}) {
+    auto r = post(s.jpeg, {{"corners", bad}});
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 400) << bad;
+    EXPECT_NE(r->body.find("corners"), std::string::npos) << bad;
+  }
+}
+
 // A coin instead of a sheet: the page's "Coin or disc" choice sends reference=disc:D. The reply
 // is what `camruler measure --reference disc:D --json` writes, marked as not perspective-corrected.
 TEST_F(MeasureApiTest, ACoinReferenceIsMeasuredAsTheCliDoes) {

@@ -138,6 +138,25 @@ bool add_boxed_objects(const cv::Mat& bgr, const MeasureOptions& options, Measur
   return true;
 }
 
+// The sheet where the user put its corners: a homography from the four, no search.
+SheetDetection sheet_from_given_corners(const std::array<cv::Point2d, 4>& corners,
+                                        const ReferenceSpec& ref) {
+  SheetDetection sheet;
+  sheet.corners_in_image = corners;
+  const std::vector<cv::Point2f> from(corners.begin(), corners.end());
+  const std::vector<cv::Point2f> to{{0, 0},
+                                    {float(ref.short_mm), 0},
+                                    {float(ref.short_mm), float(ref.long_mm)},
+                                    {0, float(ref.long_mm)}};
+  sheet.sheet_from_image = PlaneHomography(cv::Matx33d(cv::getPerspectiveTransform(from, to)));
+  sheet.confidence = 1.0;   // the user's own corners
+  sheet.edge_rms_px = 1.0;  // a dragged corner is good to about a pixel
+  sheet.edge_inlier_fraction = 1.0;
+  const cv::Point2d long_side = corners[3] - corners[0];
+  sheet.landscape_in_image = std::abs(long_side.x) > std::abs(long_side.y);
+  return sheet;
+}
+
 // Every point `stride`-th point, so that at most `limit` remain.
 void thin_evenly(std::vector<cv::Point2d>& points, size_t limit) {
   if (points.size() <= limit) return;
@@ -191,6 +210,8 @@ void scale_option_pixels(MeasureOptions& options, double factor) {
   options.photo_px_per_px /= factor;
   options.reference.disc_at_x_px *= factor;
   options.reference.disc_at_y_px *= factor;
+  if (options.sheet_corners_in_image)
+    for (auto& c : *options.sheet_corners_in_image) c *= factor;
   for (auto& box : options.object_boxes_in_image)
     box = cv::Rect2d(box.x * factor, box.y * factor, box.width * factor, box.height * factor);
 }
@@ -231,6 +252,17 @@ std::string MeasureOptions::validate() const {
     return "the focal length in pixels must be positive";
   if (!(min_object_area_mm2 >= 0 && std::isfinite(min_object_area_mm2)))
     return "the smallest object area must be zero or more";
+  if (sheet_corners_in_image) {
+    std::vector<cv::Point2f> quad(sheet_corners_in_image->begin(), sheet_corners_in_image->end());
+    for (const auto& p : quad)
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || std::abs(p.x) > 1e6 || std::abs(p.y) > 1e6)
+        return "the sheet's corners must be pixel positions";
+    if (!cv::isContourConvex(quad) ||
+        cv::contourArea(quad) < 400 / (photo_px_per_px * photo_px_per_px))
+      return "the sheet's four corners must enclose a convex area of at least 20 x 20 px, in order "
+             "around the sheet";
+    if (reference.is_disc()) return "corners can only be given for a rectangular reference";
+  }
   if (object_boxes_in_image.size() > kMaxBoxes)
     return "at most " + std::to_string(kMaxBoxes) + " boxes can be measured in one photo";
   for (size_t i = 0; i < object_boxes_in_image.size(); ++i) {
@@ -276,7 +308,15 @@ MeasureReport measure_image(const cv::Mat& bgr, const MeasureOptions& options) {
   SheetDetectorOptions sheet_options;
   sheet_options.reference = options.reference;
   sheet_options.min_confidence = options.min_confidence;
-  SheetReport sheet_report = detect_sheet(bgr, sheet_options);
+  SheetReport sheet_report;
+  if (options.sheet_corners_in_image) {
+    sheet_report.sheet =
+        sheet_from_given_corners(*options.sheet_corners_in_image, options.reference);
+    sheet_report.failure = SheetFailure::kNone;
+    report.notes.push_back("the sheet's corners were given by the user, not found in the photo");
+  } else {
+    sheet_report = detect_sheet(bgr, sheet_options);
+  }
   report.sheet = sheet_report.sheet ? sheet_report.sheet : sheet_report.best_candidate;
   if (!sheet_report.sheet) {
     report.failure = to_measure_failure(sheet_report.failure);

@@ -13,6 +13,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -39,6 +40,9 @@ struct MeasureOptions {
   // Boxes (photo px as measured, see photo_px_per_px) around objects on the reference's plane,
   // on or beside the sheet: each is segmented inside its box and measured (at most kMaxBoxes).
   std::vector<cv::Rect2d> object_boxes_in_image;
+  // The sheet's corners given by the user (the web app's corner drag), numbered as in
+  // SheetDetection::corners_in_image; when set, the sheet is not searched for.
+  std::optional<std::array<cv::Point2d, 4>> sheet_corners_in_image;
   // Optional detector (not owned): when set, its boxes seed the object regions and a two-class
   // model may find the sheet; nullptr: model-free segmentation.
   detect::Detector* detector = nullptr;

@@ -105,6 +105,25 @@ std::variant<MeasureRequest, ApiReply> parse_measure_fields(
       }
       if (auto invalid = request.options.validate(); !invalid.empty())
         return bad_field(key, "is out of range: " + invalid + ".");
+    } else if (key == "corners") {
+      // "X,Y;X,Y;X,Y;X,Y" in photo pixels, numbered as reference.corners_px.
+      std::array<cv::Point2d, 4> corners;
+      size_t start = 0, n = 0;
+      for (; n < 4 && start <= value.size(); ++n) {
+        const size_t end = std::min(value.find(';', start), value.size());
+        const std::string point = value.substr(start, end - start);
+        const size_t comma = point.find(',');
+        auto x = parse_number(point.substr(0, comma));
+        auto y = comma == std::string::npos ? std::nullopt : parse_number(point.substr(comma + 1));
+        if (!x || !y) break;
+        corners[n] = {*x, *y};
+        start = end + 1;
+      }
+      if (n != 4 || start <= value.size())
+        return bad_field(key, "must be four points X,Y separated by ';' (the sheet's corners).");
+      request.options.sheet_corners_in_image = corners;
+      if (auto invalid = request.options.validate(); !invalid.empty())
+        return bad_field(key, "is out of range: " + invalid + ".");
     } else if (key == "full_resolution") {
       if (value != "0" && value != "1" && value != "true" && value != "false")
         return bad_field(key, "must be 0 or 1.");
@@ -113,7 +132,7 @@ std::variant<MeasureRequest, ApiReply> parse_measure_fields(
       return api_error(400, "bad_field",
                        "Unknown field '" + key +
                            "'; accepted: image, reference, units, method, detector, "
-                           "object_height_mm, min_confidence, boxes, full_resolution.");
+                           "object_height_mm, min_confidence, boxes, corners, full_resolution.");
     }
   }
   if (detector_choice == "model" && !have_detector)
