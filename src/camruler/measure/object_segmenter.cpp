@@ -290,8 +290,7 @@ cv::Mat coarse_objects(const cv::Mat& bgr, const PlaneHomography& sheet_from_ima
   cv::morphologyEx(colour, colour, cv::MORPH_OPEN, k3);
   // Pale objects: outlines found on a grid twice as fine, where the thin edge lines still show.
   // A photo too coarse to resolve them blurs handwriting into closed loops instead.
-  const double photo_px_per_mm =
-      1.0 / sheet_from_image.inverse().local_scale(cv::Point2d(W / 2, H / 2));
+  const double photo_px_per_mm = sheet_from_image.inverse().local_scale(cv::Point2d(W / 2, H / 2));
   const auto edge_grid = photo_px_per_mm >= kMinEdgePhotoPxPerMm
                              ? sheet_grid(W, H, margin_mm, 2 * scene.grid.px_per_mm, kMaxEdgePixels)
                              : std::nullopt;
