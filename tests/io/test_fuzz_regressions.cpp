@@ -1,6 +1,7 @@
 // Inputs found by the fuzz harnesses (fuzz/, scripts/fuzz.sh), kept as regression tests: each
 // crashed or ran out of memory before its fix.
 #include "camruler/io/file_storage_matrix.h"
+#include "camruler/io/image_loader.h"
 #include "camruler/io/mot_io.h"
 #include "camruler/io/plane_calibration_io.h"
 #include "camruler/io/stereo_calibration_io.h"
@@ -9,6 +10,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 namespace camruler::io {
 namespace {
@@ -69,6 +71,50 @@ TEST(FuzzRegressions, HugeMotCoordinatesSurviveARoundTrip) {
   ASSERT_TRUE(std::holds_alternative<std::vector<MotRecord>>(again))
       << std::get<MotReadError>(again).message;
   EXPECT_EQ(std::get<std::vector<MotRecord>>(again).size(), 1u);
+}
+
+// Every input the fuzzers kept (tests/fuzz/<harness>/) and every one that crashed before a fix
+// (tests/fuzz/regressions/<harness>/) goes through its reader again: no crash, no exception.
+std::vector<std::filesystem::path> fuzz_inputs(const std::string& harness) {
+  std::vector<std::filesystem::path> files;
+  for (const std::string& dir : {"tests/fuzz/" + harness, "tests/fuzz/regressions/" + harness}) {
+    const std::filesystem::path path = std::filesystem::path(CAMRULER_SOURCE_DIR) / dir;
+    if (!std::filesystem::is_directory(path)) continue;
+    for (const auto& entry : std::filesystem::directory_iterator(path)) files.push_back(entry);
+  }
+  return files;
+}
+
+std::string contents(const std::filesystem::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
+}
+
+TEST(FuzzRegressions, CalibrationInputsReadWithoutCrashing) {
+  auto inputs = fuzz_inputs("stereo_calibration");
+  const auto plane_inputs = fuzz_inputs("plane_calibration");
+  inputs.insert(inputs.end(), plane_inputs.begin(), plane_inputs.end());
+  ASSERT_FALSE(inputs.empty());
+  for (const auto& input : inputs) {
+    SCOPED_TRACE(input.string());
+    const std::string text = contents(input);
+    const std::string path = written(text.starts_with("<") ? "input.xml" : "input.yml", text);
+    (void)read_stereo_calibration(path);
+    (void)read_camera_calibration(path);
+    (void)read_plane_calibration(path);
+    (void)read_camera_intrinsics(path);
+  }
+}
+
+TEST(FuzzRegressions, MotAndImageInputsReadWithoutCrashing) {
+  for (const auto& input : fuzz_inputs("mot_reader")) (void)parse_mot_text(contents(input), "x");
+  LoadOptions small;
+  small.max_megapixels = 4;
+  small.max_megapixels_other_formats = 2;
+  for (const auto& input : fuzz_inputs("image_loader")) {
+    const std::string bytes = contents(input);
+    (void)decode_image(std::vector<uint8_t>(bytes.begin(), bytes.end()), "x", small);
+  }
 }
 
 }  // namespace

@@ -137,7 +137,7 @@ std::variant<plane::PlaneCalibration, std::string> read_plane_calibration(const 
       c.pose = pose;
     }
     return c;
-  } catch (const cv::Exception& e) {
+  } catch (const std::exception& e) {  // cv::Exception, or the standard library's
     return path + " could not be parsed: " + e.what();
   }
 }
@@ -168,7 +168,7 @@ std::variant<plane::CameraIntrinsics, std::string> read_camera_intrinsics(const 
     fs["image_width"] >> in.image_size.width;
     fs["image_height"] >> in.image_size.height;
     return in;
-  } catch (const cv::Exception& e) {
+  } catch (const std::exception& e) {  // cv::Exception, or the standard library's
     return path + " could not be parsed: " + e.what();
   }
 }

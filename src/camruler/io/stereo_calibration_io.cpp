@@ -21,18 +21,27 @@ void write_if(cv::FileStorage& fs, const char* key, double v) {
 
 // Reads a matrix as CV_64F; keeps `out` when the key is absent. Returns false on a malformed one.
 bool read_mat(const cv::FileStorage& fs, const char* key, cv::Mat& out) {
-  const cv::FileNode node = fs[key];
-  if (node.empty()) return true;
-  cv::Mat m;
-  if (!read_small_matrix(node, m)) return false;
-  m.convertTo(out, CV_64F);
-  return true;
+  // OpenCV's parser throws on some malformed files only when a node is looked up.
+  try {
+    const cv::FileNode node = fs[key];
+    if (node.empty()) return true;
+    cv::Mat m;
+    if (!read_small_matrix(node, m)) return false;
+    m.convertTo(out, CV_64F);
+    return true;
+  } catch (const std::exception&) {
+    return false;
+  }
 }
 
 double read_double(const cv::FileStorage& fs, const char* key, double fallback) {
-  const cv::FileNode node = fs[key];
-  if (node.empty() || !node.isReal()) return node.isInt() ? double(int(node)) : fallback;
-  return double(node);
+  try {
+    const cv::FileNode node = fs[key];
+    if (node.empty() || !node.isReal()) return node.isInt() ? double(int(node)) : fallback;
+    return double(node);
+  } catch (const std::exception&) {
+    return fallback;
+  }
 }
 
 std::string open_error(const std::string& path) {
@@ -85,7 +94,7 @@ std::variant<stereo::StereoCalibration, std::string> read_stereo_calibration(
   cv::FileStorage fs;
   try {
     if (!fs.open(path, cv::FileStorage::READ)) return open_error(path);
-  } catch (const cv::Exception&) {
+  } catch (const std::exception&) {
     return open_error(path);
   }
   struct Key {
@@ -149,7 +158,7 @@ std::variant<stereo::CameraCalibration, std::string> read_camera_calibration(
   cv::FileStorage fs;
   try {
     if (!fs.open(path, cv::FileStorage::READ)) return open_error(path);
-  } catch (const cv::Exception&) {
+  } catch (const std::exception&) {
     return open_error(path);
   }
   stereo::CameraCalibration c;
