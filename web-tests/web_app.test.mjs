@@ -201,6 +201,29 @@ try {
   const outlinesAfter = await page.locator('#overlay polygon.object-outline').count();
   check('removing an object drops its row and outline', rowsAfter === rows.length - 1 && outlinesAfter === rows.length - 1);
 
+  // Box an object: a box dragged around an outline measures it by its box (GrabCut on the sheet's
+  // plane): the same object, about the same size, now marked as coming from the box.
+  const target = page.locator('#objects-table tbody tr').first();
+  const targetLength = Number(await target.locator('td[data-field="length"]').getAttribute('data-value'));
+  const targetCenter = (await target.getAttribute('data-center-px')).split(',').map(Number);
+  const outline = page.locator(`#overlay polygon.object-outline[data-id="${await target.getAttribute('data-id')}"]`);
+  const ob = await outline.boundingBox();
+  await page.click('#box-button');
+  await page.mouse.move(ob.x - 15, ob.y - 15);
+  await page.mouse.down();
+  await page.mouse.move(ob.x + ob.width / 2, ob.y + ob.height / 2, { steps: 4 });
+  await page.mouse.move(ob.x + ob.width + 15, ob.y + ob.height + 15, { steps: 4 });
+  await page.mouse.up();
+  await page.waitForSelector('#objects-table tbody tr[data-source="box"]', { timeout: 120000 });
+  const boxed = page.locator('#objects-table tbody tr[data-source="box"]');
+  const boxedLength = Number(await boxed.locator('td[data-field="length"]').getAttribute('data-value'));
+  const boxedCenter = (await boxed.getAttribute('data-center-px')).split(',').map(Number);
+  check('a box dragged around an object measures it from the box',
+        Math.abs(boxedLength - targetLength) < Math.max(1.5, 0.05 * targetLength) &&
+          Math.hypot(boxedCenter[0] - targetCenter[0], boxedCenter[1] - targetCenter[1]) < 10,
+        `${boxedLength} vs ${targetLength} mm`);
+  await page.screenshot({ path: path.join(outDir, 'web_app_box.png') });
+
   // A coin as the reference: the diameter box appears, the objects are measured, and the notes say
   // that a coin gives the scale only.
   await page.selectOption('#reference', 'disc');
@@ -221,6 +244,9 @@ try {
   const hint = await page.locator('#message-hint').textContent();
   check('no-sheet photo gives a message and a hint', !(await page.locator('#message').isHidden()) && message.length > 10 && /sheet|corner/i.test(hint), `${message} / ${hint}`);
   check('no table without a measurement', await page.locator('#objects-table').isHidden());
+  check('no-sheet photo says "No sheet found"', /^No sheet found/.test(message), message);
+  check('no ruler and no box without an accepted reference',
+        (await page.locator('#ruler-button').isDisabled()) && (await page.locator('#box-button').isDisabled()));
   await page.screenshot({ path: path.join(outDir, 'web_app_no_sheet.png') });
 
   // Phone screen: the page fits without sideways scrolling and still measures.

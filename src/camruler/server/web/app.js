@@ -26,6 +26,7 @@
     rulerResult: $('ruler-result'), restoreButton: $('restore-button'),
     downloadCsv: $('download-csv'), downloadJson: $('download-json'),
     downloadImage: $('download-image'), downloadSvg: $('download-svg'),
+    boxButton: $('box-button'), measureAnyway: $('measure-anyway-button'),
   };
 
   const state = {
@@ -37,6 +38,12 @@
     selected: null,      // selected object id
     ruler: { active: false, points: [] },  // points in image px
     requestSerial: 0,
+    // Corrections the user makes to the next measurement (photo px), reset for a new photo:
+    corners: null,       // the doubtful sheet's corners, draggable; sent with "Measure with this outline"
+    sendCorners: false,
+    boxes: [],           // boxes drawn around objects beside the sheet ("Box an object")
+    box: { active: false, start: null, end: null },
+    discAt: null,        // the coin clicked as the reference, among several
   };
 
   // ---------- small helpers ----------
@@ -62,8 +69,10 @@
   function keptObjects() {
     return state.report ? state.report.objects.filter((o) => !state.removed.has(o.id)) : [];
   }
+  // Only an accepted reference measures: a rejected candidate's homography is not a scale.
   function hasSheet() {
-    return !!(state.report && state.report.reference && state.report.reference.sheet_from_image);
+    return !!(state.report && !state.report.error && state.report.reference &&
+              state.report.reference.sheet_from_image);
   }
   function applyHomography(h, p) {
     const w = h[2][0] * p[0] + h[2][1] * p[1] + h[2][2];
@@ -128,6 +137,10 @@
     state.removed.clear();
     state.selected = null;
     state.ruler.points = [];
+    state.corners = null;
+    state.sendCorners = false;
+    state.boxes = [];
+    state.discAt = null;
     if (state.photoUrl) URL.revokeObjectURL(state.photoUrl);
     state.photoUrl = URL.createObjectURL(file);
     ui.photo.src = state.photoUrl;
@@ -143,7 +156,8 @@
   function referenceValue() {
     if (ui.reference.value === 'disc') {
       const d = Number(ui.discD.value);
-      return d > 0 ? `disc:${d}` : null;
+      if (!(d > 0)) return null;
+      return state.discAt ? `disc:${d}@${Math.round(state.discAt[0])},${Math.round(state.discAt[1])}` : `disc:${d}`;
     }
     if (ui.reference.value !== 'custom') return ui.reference.value;
     const w = Number(ui.customW.value), h = Number(ui.customH.value);
@@ -168,6 +182,12 @@
     form.append('method', ui.method.value);
     if (ui.objectHeight.value) form.append('object_height_mm', ui.objectHeight.value);
     if (state.health && state.health.model) form.append('detector', ui.detector.value);
+    if (state.sendCorners && state.corners) {
+      form.append('corners', state.corners.map((p) => `${p[0].toFixed(1)},${p[1].toFixed(1)}`).join(';'));
+    }
+    if (state.boxes.length) {
+      form.append('boxes', state.boxes.map((b) => b.map((v) => Math.round(v)).join(',')).join(';'));
+    }
     setStatus('measuring', 'Measuring…');
     ui.measureButton.disabled = true;
     let res, body = null;
@@ -189,6 +209,7 @@
       state.removed.clear();
       state.selected = null;
       state.ruler.points = [];
+      ui.measureAnyway.hidden = true;
       const n = body.objects.length;
       setStatus('done', n === 0 ? 'Sheet found, but no objects on it.'
                                 : `${n} object${n === 1 ? '' : 's'} measured.`);
@@ -198,10 +219,29 @@
       // rejected sheet candidate: shown dashed so that the user sees what was found.
       state.report = body && body.schema ? body : null;
       setStatus('error', 'No measurement.');
-      showMessage((error && error.message) || `The server answered HTTP ${res.status}.`,
-                  (error && error.hint) || hintForStatus(res.status));
+      showFailure(error, res.status);
     }
     render();
+  }
+
+  // The page's own words for a failed measurement, naming its controls.
+  function showFailure(error, status) {
+    const code = error && error.code;
+    const ref = (state.report && state.report.reference) || {};
+    const candidate = ref.corners_px && Number(ref.confidence) > 0.05;
+    state.corners = candidate && code === 'low_confidence' ? ref.corners_px.map((p) => [p[0], p[1]]) : null;
+    if (code === 'no_reference' || (code === 'low_confidence' && !candidate)) {
+      showMessage('No sheet found in the photo.', (error && error.hint) || '');
+    } else if (code === 'low_confidence') {
+      showMessage(`The dashed outline may not be the sheet (confidence ${Number(ref.confidence).toFixed(2)}).`,
+                  'If it fits the sheet, press “Measure with this outline”; drag its corners onto the sheet\'s corners first if needed.');
+    } else if (code === 'ambiguous_reference') {
+      showMessage('Several coins were found.', 'Click the coin that is the reference on the photo.');
+    } else {
+      showMessage((error && error.message) || `The server answered HTTP ${status}.`,
+                  (error && error.hint) || hintForStatus(status));
+    }
+    ui.measureAnyway.hidden = !state.corners;
   }
 
   function hintForStatus(status) {
@@ -236,6 +276,9 @@
     for (const b of [ui.downloadCsv, ui.downloadJson, ui.downloadImage, ui.downloadSvg]) b.disabled = !measured;
     ui.rulerButton.disabled = !hasSheet();
     if (!hasSheet() && state.ruler.active) setRuler(false);
+    ui.boxButton.disabled = !hasSheet();
+    if (!hasSheet() && state.box.active) setBoxMode(false);
+    if (!state.corners) ui.measureAnyway.hidden = true;
     ui.restoreButton.hidden = state.removed.size === 0;
   }
 
@@ -255,6 +298,8 @@
         points: pointsAttr(ref.corners_px),
       }));
     }
+    if (state.report.error && state.corners) drawCornerHandles(svg, scale);
+    if (state.report.error && state.report.error.code === 'ambiguous_reference') drawDiscChoices(svg);
     const labels = svgEl('g', { class: 'labels' });
     for (const o of keptObjects()) {
       const poly = svgEl('polygon', {
@@ -283,6 +328,45 @@
     }
     svg.appendChild(labels);
     svg.appendChild(svgEl('g', { id: 'ruler-layer' }));
+  }
+
+  // The doubtful sheet's corners, to drag onto the sheet's real corners.
+  function drawCornerHandles(svg, scale) {
+    const outline = svg.querySelector('#sheet-outline');
+    if (outline) outline.setAttribute('points', pointsAttr(state.corners));
+    state.corners.forEach((p, i) => {
+      const handle = svgEl('circle', { class: 'corner-handle', cx: p[0], cy: p[1], r: 12 * scale, 'data-corner': i });
+      handle.addEventListener('pointerdown', (e) => {
+        e.preventDefault();
+        e.stopPropagation();
+        handle.setPointerCapture(e.pointerId);
+        const move = (ev) => {
+          const q = imagePointFromEvent(ev);
+          if (!q) return;
+          state.corners[i] = q;
+          handle.setAttribute('cx', q[0]);
+          handle.setAttribute('cy', q[1]);
+          if (outline) outline.setAttribute('points', pointsAttr(state.corners));
+        };
+        const up = () => { handle.removeEventListener('pointermove', move); handle.removeEventListener('pointerup', up); };
+        handle.addEventListener('pointermove', move);
+        handle.addEventListener('pointerup', up);
+      });
+      svg.appendChild(handle);
+    });
+  }
+
+  // Several coins: each one found is a circle to click as the reference.
+  function drawDiscChoices(svg) {
+    for (const d of state.report.reference.discs_found || []) {
+      const c = svgEl('circle', { class: 'disc-choice', cx: d.center_px[0], cy: d.center_px[1], r: d.diameter_px / 2 });
+      c.addEventListener('click', (e) => {
+        e.stopPropagation();
+        state.discAt = d.center_px;
+        measure();
+      });
+      svg.appendChild(c);
+    }
   }
 
   function figureList(o) {
@@ -326,7 +410,8 @@
     ui.table.hidden = !(state.report && !state.report.error && state.report.objects.length);
     const u = units();
     for (const o of objects) {
-      const tr = el('tr', { 'data-id': o.id, 'data-center-px': `${o.center_px[0]},${o.center_px[1]}` });
+      const tr = el('tr', { 'data-id': o.id, 'data-center-px': `${o.center_px[0]},${o.center_px[1]}`,
+                            'data-source': o.source || 'segmented' });
       if (o.id === state.selected) tr.classList.add('selected');
       const cells = [
         ['id', String(o.id)], ['label', o.label], ['length', fmt(o.length, u)],
@@ -447,7 +532,54 @@
     }
   }
 
+  // ---------- boxes around objects beside the sheet ----------
+  function setBoxMode(active) {
+    state.box = { active, start: null, end: null };
+    ui.boxButton.setAttribute('aria-pressed', String(active));
+    ui.overlay.classList.toggle('box-mode', active);
+    if (active && state.ruler.active) setRuler(false);
+    renderBoxDraft();
+  }
+  function renderBoxDraft() {
+    const old = ui.overlay.querySelector('#box-draft');
+    if (old) old.remove();
+    const { start, end } = state.box;
+    if (!start || !end) return;
+    ui.overlay.appendChild(svgEl('rect', {
+      id: 'box-draft', class: 'box-draft', x: Math.min(start[0], end[0]), y: Math.min(start[1], end[1]),
+      width: Math.abs(end[0] - start[0]), height: Math.abs(end[1] - start[1]),
+    }));
+  }
+  ui.overlay.addEventListener('pointerdown', (e) => {
+    if (!state.box.active) return;
+    e.preventDefault();
+    ui.overlay.setPointerCapture(e.pointerId);
+    state.box.start = state.box.end = imagePointFromEvent(e);
+  });
+  ui.overlay.addEventListener('pointermove', (e) => {
+    if (!state.box.active || !state.box.start) return;
+    state.box.end = imagePointFromEvent(e);
+    renderBoxDraft();
+  });
+  ui.overlay.addEventListener('pointerup', (e) => {
+    if (!state.box.active || !state.box.start) return;
+    const a = state.box.start, b = imagePointFromEvent(e) || state.box.end;
+    const box = [Math.min(a[0], b[0]), Math.min(a[1], b[1]), Math.abs(b[0] - a[0]), Math.abs(b[1] - a[1])];
+    setBoxMode(false);
+    if (box[2] >= 8 && box[3] >= 8) {
+      state.boxes.push(box);
+      measure();
+    }
+  });
+  ui.boxButton.addEventListener('click', () => setBoxMode(!state.box.active));
+  ui.measureAnyway.addEventListener('click', () => {
+    if (!state.corners) return;
+    state.sendCorners = true;
+    measure();
+  });
+
   ui.overlay.addEventListener('click', (e) => {
+    if (state.box.active) return;
     if (!state.ruler.active) { if (state.selected !== null) select(null); return; }
     const p = imagePointFromEvent(e);
     if (!p) return;
@@ -574,6 +706,7 @@
   ui.cameraInput.addEventListener('change', () => { chooseFile(ui.cameraInput.files[0]); ui.cameraInput.value = ''; });
   ui.measureButton.addEventListener('click', measure);
   ui.reference.addEventListener('change', () => {
+    state.discAt = null;
     ui.customSize.hidden = ui.reference.value !== 'custom';
     ui.discSize.hidden = ui.reference.value !== 'disc';
     measure();
