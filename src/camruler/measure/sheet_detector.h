@@ -36,11 +36,15 @@ struct SheetDetection {
   // 3:(0,long). Sheet frame: x along the short side, y along the long side, mm.
   std::array<cv::Point2d, 4> corners_in_image;
   PlaneHomography sheet_from_image;  // image px -> sheet mm (identity-free: always set)
-  double confidence = 0;             // 0..1
-  double edge_rms_px = 0;            // RMS distance of inlier edge points to their fitted sides
-  double edge_inlier_fraction = 0;   // of sampled edge points, the fraction on the fitted sides
-  std::optional<double> focal_px;    // focal length implied by the quadrilateral, if defined
-  bool landscape_in_image = false;   // long side runs closer to the image's horizontal
+  // 0..1: how sure the detector is that all four corners are right (sheet_confidence.h says
+  // what it is made of); independent of the resolution the detector runs at.
+  double confidence = 0;
+  // Its factors: support, straightness, contrast, shape, ambiguity (their product).
+  std::array<double, 5> confidence_terms{};
+  double edge_rms_px = 0;           // RMS distance of inlier edge points to their fitted sides
+  double edge_inlier_fraction = 0;  // of sampled edge points, the fraction on the fitted sides
+  std::optional<double> focal_px;   // focal length implied by the quadrilateral, if defined
+  bool landscape_in_image = false;  // long side runs closer to the image's horizontal
   // Disc references: centre and radius in pixels (scale only, no perspective correction).
   bool is_disc = false;
   cv::Point2d disc_center_in_image;
