@@ -137,11 +137,11 @@ TEST(TiltBand, EachBandHoldsItsUpperBound) {
   EXPECT_EQ(tilt_band(51), "50+");
 }
 
-TEST(GroupedTally, GroupsByTextureLightingAndTilt) {
+TEST(GroupedTally, GroupsByTextureLightingItsExtrasAndTilt) {
   GroupedTally tally;
   TrueScene a, b;
   a.texture = "wood", a.lighting = "dim", a.tilt_deg = 5;
-  b.texture = "stone", b.lighting = "dim", b.tilt_deg = 40;
+  b.texture = "stone", b.lighting = "dim+coloured+glare", b.tilt_deg = 40;
   SceneScore found;
   found.sheet_found = true;
   tally.add(a, found);
@@ -152,6 +152,9 @@ TEST(GroupedTally, GroupsByTextureLightingAndTilt) {
   EXPECT_EQ(tally.by_texture.at("stone").sheets_found, 0);
   EXPECT_EQ(tally.by_lighting.at("dim").scenes, 2);
   EXPECT_EQ(tally.by_tilt.at("30-50").scenes, 1);
+  EXPECT_EQ(tally.by_light_extra.size(), 2u);
+  EXPECT_EQ(tally.by_light_extra.at("coloured").scenes, 1);
+  EXPECT_EQ(tally.by_light_extra.at("glare").scenes, 1);
 }
 
 }  // namespace

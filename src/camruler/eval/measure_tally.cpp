@@ -43,7 +43,13 @@ std::string tilt_band(double tilt_deg) {
 void GroupedTally::add(const TrueScene& truth, const SceneScore& score) {
   all.add(score);
   by_texture[truth.texture].add(score);
-  by_lighting[truth.lighting].add(score);
+  const size_t plus = truth.lighting.find('+');
+  by_lighting[truth.lighting.substr(0, plus)].add(score);
+  for (size_t at = plus; at != std::string::npos;) {
+    const size_t next = truth.lighting.find('+', at + 1);
+    by_light_extra[truth.lighting.substr(at + 1, next - at - 1)].add(score);
+    at = next;
+  }
   by_tilt[tilt_band(truth.tilt_deg)].add(score);
 }
 

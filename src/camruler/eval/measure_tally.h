@@ -29,11 +29,13 @@ struct MeasureTally {
 };
 
 // "0-10", "10-30", "30-50" or "50+" degrees (a band holds its upper bound).
+// A lighting name may carry extras after '+' ("dim+coloured+glare"): scenes are grouped by the
+// base condition and, separately, by each extra.
 std::string tilt_band(double tilt_deg);
 
 struct GroupedTally {
   MeasureTally all;
-  std::map<std::string, MeasureTally> by_texture, by_lighting, by_tilt;
+  std::map<std::string, MeasureTally> by_texture, by_lighting, by_light_extra, by_tilt;
   void add(const TrueScene& truth, const SceneScore& score);
 };
 

@@ -22,7 +22,7 @@ std::string ratio(int part, int whole) {
 }
 
 std::string group_row(const std::string& group, const std::string& name, const MeasureTally& t) {
-  return format("  %-8s %-18s %9s %5d | %9s %8.2f | %9s %8.2f | %5d %8d\n", group.c_str(),
+  return format("  %-8s %-14s %9s %5d | %9s %8.2f | %9s %8.2f | %5d %8d\n", group.c_str(),
                 name.c_str(), ratio(t.sheets_found, t.scenes).c_str(), t.wrong_sheets,
                 ratio(t.flat_matched, t.flat_objects).c_str(), t.flat_mae_mm(),
                 ratio(t.solid_matched, t.solid_objects).c_str(), t.solid_mae_mm(), t.split,
@@ -44,10 +44,11 @@ std::string tally_summary_text(const GroupedTally& tally, const std::string& tit
                 ratio(a.solid_matched, a.solid_objects).c_str(), a.solid_mae_mm());
   out += format("  split objects           %d (matched by more than one report)\n", a.split);
   out += format("  spurious reports        %d (matching no object)\n", a.spurious);
-  out += format("\n  %-8s %-18s %9s %5s | %9s %8s | %9s %8s | %5s %8s\n", "group", "", "sheet",
+  out += format("\n  %-8s %-14s %9s %5s | %9s %8s | %9s %8s | %5s %8s\n", "group", "", "sheet",
                 "wrong", "flat", "MAE mm", "3D", "MAE mm", "split", "spurious");
   for (const auto& [name, t] : tally.by_texture) out += group_row("texture", name, t);
   for (const auto& [name, t] : tally.by_lighting) out += group_row("lighting", name, t);
+  for (const auto& [name, t] : tally.by_light_extra) out += group_row("light", name, t);
   for (const auto& [name, t] : tally.by_tilt) out += group_row("tilt", name + " deg", t);
   return out;
 }
