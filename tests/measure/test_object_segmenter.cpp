@@ -144,6 +144,18 @@ TEST(ObjectSegmenter, MultiColouredCardIsOneObject) {
   EXPECT_NEAR(size.height, 54.0, 0.5);
 }
 
+TEST(ObjectSegmenter, PaleBandAcrossACardDoesNotSplitIt) {
+  TopDownScene scene;
+  // A light yellow band across the whole card between two maroon parts.
+  scene.fill_rect({110, 150}, {85.6, 54}, 0, cv::Scalar(40, 30, 120));
+  scene.fill_rect({120, 150}, {12, 54}, 0, cv::Scalar(150, 215, 230));
+  const auto objects = scene.segment();
+  ASSERT_EQ(objects.size(), 1u);
+  const cv::Size2d size = sorted_size(objects[0]);
+  EXPECT_NEAR(size.width, 85.6, 0.5);
+  EXPECT_NEAR(size.height, 54.0, 0.5);
+}
+
 TEST(ObjectSegmenter, WasherIsOneObjectWithItsOuterOutline) {
   TopDownScene scene;
   scene.fill_circle({80, 200}, 15, cv::Scalar(90, 90, 95));

@@ -493,8 +493,10 @@ std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,
       }
       // The same shadow cut as on the coarse grid, where the edge is placed.
       const cv::Mat fine_shadow = shadow_like_pixels(1.0f - luma_diff, chroma, {});
+      // The coarse region's core is the object whatever its colour there (a pale band between
+      // two dark parts): the threshold only places the boundary.
       const cv::Mat own_colour = coloured_like(fine_rect, fine_paper, core);
-      fine_mask = without_cast_shadow(fine_mask, fine_shadow & ~own_colour, {});
+      fine_mask = without_cast_shadow(fine_mask | core, fine_shadow & ~own_colour, {});
       // Inside the outline, everything belongs to the object (a white strip, a photo).
       fine_mask = with_holes_filled(fine_mask);
     }
