@@ -11,6 +11,7 @@
 #include "camruler/eval/measure_score.h"
 #include "camruler/eval/measure_tally.h"
 #include "camruler/eval/measure_tally_text.h"
+#include "camruler/eval/method_tables.h"
 #include "camruler/io/image_loader.h"
 #include "camruler/io/measure_photo.h"
 #include "camruler/io/scene_truth_json.h"
@@ -29,7 +30,6 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
-#include <map>
 #include <memory>
 #include <thread>
 
@@ -50,30 +50,6 @@ struct EvalArgs {
   std::string kind = "default";
 };
 
-// Accumulates absolute and percent errors.
-struct Stat {
-  double abs_sum = 0, pct_sum = 0;
-  int n = 0;
-  void add(double measured, double truth) {
-    abs_sum += std::abs(measured - truth);
-    pct_sum += 100.0 * std::abs(measured - truth) / truth;
-    ++n;
-  }
-  double mae() const { return n ? abs_sum / n : NAN; }
-  double mape() const { return n ? pct_sum / n : NAN; }
-};
-
-// The paper-style tables of generated scenes (plane and bbox methods).
-struct Tally {
-  std::map<std::string, Stat> by_kind[2];  // method -> kind -> errors
-  std::map<std::string, Stat> by_lighting[2];
-  std::map<std::string, std::pair<int, int>> sheet_found;  // lighting -> found, total
-  Stat tilt_low[2], tilt_high[2];  // flat objects: tilt <= 10, 10 < tilt <= 50
-  int objects = 0, objects_found = 0;
-};
-
-const char* kMethodNames[2] = {"plane", "bbox"};
-
 // One scene measured with both methods.
 struct MethodReports {
   measure::MeasureReport report[2];
@@ -87,78 +63,6 @@ MethodReports measure_both(const cv::Mat& bgr) {
     r.report[m] = measure::measure_image(bgr, options);
   }
   return r;
-}
-
-void add_to_tables(const MethodReports& reports, const synth::SceneTruth& truth, Tally& tally,
-                   bool verbose) {
-  for (int m = 0; m < 2; ++m) {
-    const measure::MeasureReport& report = reports.report[m];
-    if (m == 0) {
-      auto& f = tally.sheet_found[truth.lighting];
-      f.second++;
-      f.first += report.ok();
-    }
-    if (!report.ok()) continue;
-    for (const auto& t : truth.objects) {
-      if (t.height_mm > 0 || t.overhangs_sheet || !t.fully_visible) continue;  // flat, on the sheet
-      if (m == 0) ++tally.objects;
-      // Match by image position: the nearest measured centre within a third of the object's size.
-      const measure::ObjectMeasurement* best = nullptr;
-      double best_d = 1e18;
-      for (const auto& o : report.objects) {
-        const double d = cv::norm(o.center_in_image - t.center_in_image);
-        if (d < best_d) best_d = d, best = &o;
-      }
-      const double px_per_mm = 1.0 / std::max(report.mm_per_px_at_center, 1e-9);
-      if (!best || best_d > 0.33 * t.metrics.width_mm * px_per_mm + 3) continue;
-      if (m == 0) ++tally.objects_found;
-      if (verbose)
-        std::printf(
-            "%s tilt %5.1f %-10s %-9s length %8.3f (true %8.3f)  width %8.3f (true %8.3f)\n",
-            kMethodNames[m], truth.tilt_deg, truth.lighting.c_str(), t.kind.c_str(),
-            best->metrics.length_mm, t.metrics.length_mm, best->metrics.width_mm,
-            t.metrics.width_mm);
-      for (auto [measured, true_v] : {std::pair{best->metrics.length_mm, t.metrics.length_mm},
-                                      std::pair{best->metrics.width_mm, t.metrics.width_mm}}) {
-        tally.by_kind[m][t.kind].add(measured, true_v);
-        tally.by_lighting[m][truth.lighting].add(measured, true_v);
-        (truth.tilt_deg <= 10 ? tally.tilt_low[m] : tally.tilt_high[m]).add(measured, true_v);
-      }
-    }
-  }
-}
-
-void print_tables(const Tally& t, int scenes) {
-  std::printf(
-      "\ncamruler eval measure: %d scenes, %d flat objects on the sheet, %d matched (plane)\n",
-      scenes, t.objects, t.objects_found);
-  std::printf("\nLength and width error per object type (flat objects)\n");
-  std::printf("  %-12s %6s | %10s %8s | %10s %8s\n", "type", "n", "plane MAE", "plane %",
-              "bbox MAE", "bbox %");
-  for (const auto& [kind, s] : t.by_kind[0]) {
-    const Stat& b = t.by_kind[1].count(kind) ? t.by_kind[1].at(kind) : Stat{};
-    std::printf("  %-12s %6d | %7.3f mm %7.2f%% | %7.3f mm %7.2f%%\n", kind.c_str(), s.n, s.mae(),
-                s.mape(), b.mae(), b.mape());
-  }
-  std::printf("\nPer lighting condition\n");
-  std::printf("  %-12s %14s | %10s | %10s\n", "lighting", "sheet found", "plane MAE", "bbox MAE");
-  int found = 0, total = 0;
-  for (const auto& [light, f] : t.sheet_found) {
-    found += f.first;
-    total += f.second;
-    const Stat p = t.by_lighting[0].count(light) ? t.by_lighting[0].at(light) : Stat{};
-    const Stat b = t.by_lighting[1].count(light) ? t.by_lighting[1].at(light) : Stat{};
-    std::printf("  %-12s %4d/%-4d %5.1f%% | %7.3f mm | %7.3f mm\n", light.c_str(), f.first,
-                f.second, 100.0 * f.first / std::max(1, f.second), p.mae(), b.mae());
-  }
-  std::printf("  %-12s %4d/%-4d %5.1f%%\n", "all", found, total,
-              100.0 * found / std::max(1, total));
-  std::printf("\nFlat objects by camera tilt (MAE of length and width)\n");
-  std::printf("  %-14s | %10s (n) | %10s (n)\n", "tilt", "plane", "bbox");
-  std::printf("  %-14s | %7.3f mm (%d) | %7.3f mm (%d)\n", "0-10 deg", t.tilt_low[0].mae(),
-              t.tilt_low[0].n, t.tilt_low[1].mae(), t.tilt_low[1].n);
-  std::printf("  %-14s | %7.3f mm (%d) | %7.3f mm (%d)\n", "10-50 deg", t.tilt_high[0].mae(),
-              t.tilt_high[0].n, t.tilt_high[1].mae(), t.tilt_high[1].n);
 }
 
 // Runs task(i) for i in [0, n) on `jobs` threads; each task writes only its own slot.
@@ -308,14 +212,15 @@ int run_generated(const EvalArgs& args, int w, int h, std::optional<synth::Light
     scenes[i].reported = eval::reported_scene_from_measure(reports[i].report[0]);
     scenes[i].score = eval::score_scene(scenes[i].truth, scenes[i].reported);
   });
-  Tally tally;
+  eval::MethodTables tables;
   int measured = 0;
   for (int i = 0; i < n; ++i) {
     if (!scenes[i].skipped.empty()) continue;
     ++measured;
-    add_to_tables(reports[i], truths[i], tally, args.verbose);
+    const std::string lines = tables.add(reports[i].report[0], reports[i].report[1], truths[i]);
+    if (args.verbose) std::fputs(lines.c_str(), stdout);
   }
-  print_tables(tally, measured);
+  std::fputs(tables.text(measured).c_str(), stdout);
   print_scored(scenes, "Silhouette-matched summary (plane method)", args.per_scene);
   return kExitOk;
 }
