@@ -78,6 +78,9 @@ bool write_all(int fd, const char* data, std::size_t size, std::chrono::millisec
 }
 
 struct HttpEdge::Impl {
+  // kHead: the request line and headers are arriving. kBody: the declared body is arriving.
+  // kLinger: answered or refused; what the client still sends is read and dropped until it
+  // closes, so that closing does not reset the connection before the answer has been read.
   enum class Phase { kHead, kBody, kLinger };
   struct Connection {
     int fd = -1;
