@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <vector>
 
 namespace camruler::measure {
@@ -154,6 +155,23 @@ TEST(ObjectSegmenter, PaleBandAcrossACardDoesNotSplitIt) {
   const cv::Size2d size = sorted_size(objects[0]);
   EXPECT_NEAR(size.width, 85.6, 0.5);
   EXPECT_NEAR(size.height, 54.0, 0.5);
+}
+
+TEST(ObjectSegmenter, TouchingObjectsOfDifferentColourAreSeparated) {
+  TopDownScene scene;
+  // A red block and a blue one lying against its right side, offset downwards.
+  scene.fill_rect({80, 150}, {60, 40}, 0, cv::Scalar(40, 40, 200));
+  scene.fill_rect({80 + 30 + 20, 150 + 15}, {40, 30}, 0, cv::Scalar(200, 90, 30));
+  auto objects = scene.segment();
+  ASSERT_EQ(objects.size(), 2u);
+  std::sort(objects.begin(), objects.end(), [](const auto& a, const auto& b) {
+    return a.outline_in_sheet[0].x < b.outline_in_sheet[0].x;
+  });
+  const cv::Size2d red = sorted_size(objects[0]), blue = sorted_size(objects[1]);
+  EXPECT_NEAR(red.width, 60.0, 1.0);
+  EXPECT_NEAR(red.height, 40.0, 1.0);
+  EXPECT_NEAR(blue.width, 40.0, 1.0);
+  EXPECT_NEAR(blue.height, 30.0, 1.0);
 }
 
 TEST(ObjectSegmenter, WasherIsOneObjectWithItsOuterOutline) {

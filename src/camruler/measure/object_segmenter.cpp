@@ -3,7 +3,9 @@
 #include "camruler/measure/cast_shadow.h"
 #include "camruler/measure/pale_object_edges.h"
 #include "camruler/measure/paper_illumination.h"
+#include "camruler/measure/seeded_rng.h"
 #include "camruler/measure/subpixel_outline.h"
+#include "camruler/measure/touching_objects.h"
 
 #include <opencv2/imgproc.hpp>
 
@@ -74,25 +76,6 @@ cv::Mat luma_ratio(const cv::Mat& bgr, const cv::Mat& paper) {
   return 1.0 - paper_luma_difference(bgr, paper);
 }
 
-// GrabCut draws from cv::theRNG(): seed it from the input so the same photo gives the same
-// outline in any thread, and leave the caller's generator as it was.
-class SeededRng {
- public:
-  explicit SeededRng(uint64_t seed) : saved_(cv::theRNG().state) { cv::theRNG().state = seed; }
-  ~SeededRng() { cv::theRNG().state = saved_; }
-  SeededRng(const SeededRng&) = delete;
-  SeededRng& operator=(const SeededRng&) = delete;
-
- private:
-  uint64_t saved_;
-};
-
-uint64_t seed_from(const cv::Mat& bgr_roi) {
-  const cv::Scalar s = cv::sum(bgr_roi);
-  return 0x9E3779B97F4A7C15ull ^ (uint64_t(s[0]) * 31 + uint64_t(s[1]) * 17 + uint64_t(s[2]) +
-                                  uint64_t(bgr_roi.cols) * 1000003ull + uint64_t(bgr_roi.rows));
-}
-
 // Off the paper, an object continues roughly straight across the sheet's edge: growth onto the
 // table is allowed within a 45-degree cone from where the object meets the inset sheet edge.
 cv::Mat growth_cone(const cv::Mat& component, const cv::Rect& inner) {
@@ -158,7 +141,7 @@ cv::Mat grow_onto_table(const cv::Mat& rect, const cv::Mat& component, const cv:
   gc.setTo(cv::GC_PR_FGD, near & cone(roi) & ~on_sheet(roi) & (gc == cv::GC_PR_BGD));
   cv::Mat bgd, fgd;
   try {
-    const SeededRng rng(seed_from(rect(roi)));
+    const SeededRng rng(seed_from_pixels(rect(roi)));
     cv::grabCut(rect(roi), gc, cv::Rect(), bgd, fgd, 3, cv::GC_INIT_WITH_MASK);
   } catch (const cv::Exception&) {
     return component;
@@ -386,24 +369,14 @@ std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,
   const cv::Rect sheet_rect_px = sheet_rect(coarse, W, H, edge_mm);
   const cv::Rect sheet_inner(sheet_rect_px.tl() + cv::Point(1, 1),
                              sheet_rect_px.br() - cv::Point(2, 2));
-  for (int label = 1; label < count; ++label) {
-    if (stats.at<int>(label, cv::CC_STAT_AREA) < min_area_px) continue;
-    // Nested regions (prints, a photo, a white strip inside a coloured outline) are one object.
-    cv::Mat component = with_holes_filled(labels == label);
-    // Cast shadows belong to no object.
-    {
-      cv::Mat inner_part;
-      cv::erode(component, inner_part,
-                cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
-      const cv::Mat own_colour = coloured_like(scene.rect, paper, inner_part);
-      component = without_cast_shadow(component, scene.shadow_like & ~own_colour, {});
-    }
-    if (cv::countNonZero(component) < min_area_px) continue;
+  // One object from its coarse region; `excluded`: the coarse pixels of objects it touches.
+  auto segment_component = [&](const cv::Mat& component,
+                               const cv::Mat& excluded) -> std::optional<SegmentedObject> {
     const cv::Rect box = cv::boundingRect(component);
     SegmentedObject object;
     object.overhangs_sheet = (box & sheet_inner) != box;
     // A thin sliver along the sheet's edge is the table showing through a misfit, not an object.
-    if (object.overhangs_sheet && std::min(box.width, box.height) < 3 * c_ppm) continue;
+    if (object.overhangs_sheet && std::min(box.width, box.height) < 3 * c_ppm) return std::nullopt;
 
     cv::Mat full_component = component;
     if (object.overhangs_sheet)
@@ -453,7 +426,7 @@ std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,
     if (cv::countNonZero(core) == 0) core = region;
     std::vector<float> levels;
     const double level = median_in(fine_diff, core, &levels);
-    if (levels.empty()) continue;
+    if (levels.empty()) return std::nullopt;
     {
       // Brightness spread inside: shaded faces of a box differ, a flat object is uniform.
       auto q1 = levels.begin() + levels.size() / 10, q9 = levels.begin() + (levels.size() * 9) / 10;
@@ -462,7 +435,8 @@ std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,
       std::nth_element(levels.begin(), q9, levels.end());
       object.shading_spread = (*q9 - lo) / std::max(level, 1e-3);
     }
-    const cv::Mat allowed = to_fine(coarse_allowed);
+    // The other objects of a split region keep their side of the common edge.
+    const cv::Mat allowed = to_fine(coarse_allowed) & ~to_fine(excluded);
     cv::Mat fine_mask;
     double threshold = 0.5;
     if (level < kPaleLevel) {
@@ -495,8 +469,8 @@ std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,
       const cv::Mat fine_shadow = shadow_like_pixels(1.0f - luma_diff, chroma, {});
       // The coarse region's core is the object whatever its colour there (a pale band between
       // two dark parts): the threshold only places the boundary.
-      const cv::Mat own_colour = coloured_like(fine_rect, fine_paper, core);
-      fine_mask = without_cast_shadow(fine_mask | core, fine_shadow & ~own_colour, {});
+      fine_mask = without_cast_shadow(
+          fine_mask | core, foreign_shadow(fine_shadow, fine_rect, fine_paper, core, {}), {});
       // Inside the outline, everything belongs to the object (a white strip, a photo).
       fine_mask = with_holes_filled(fine_mask);
     }
@@ -506,10 +480,28 @@ std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,
       fine_mask = (fine_mask & sheet_fine) | (region & ~sheet_fine);
     }
     std::vector<cv::Point2d> outline = subpixel_outline(fine_mask, fine_diff, threshold, 3);
-    if (outline.size() < 3) continue;
+    if (outline.size() < 3) return std::nullopt;
     object.outline_in_sheet.reserve(outline.size());
     for (const auto& p : outline) object.outline_in_sheet.push_back(fine.to_sheet(p));
-    objects.push_back(std::move(object));
+    return object;
+  };
+  for (int label = 1; label < count; ++label) {
+    if (stats.at<int>(label, cv::CC_STAT_AREA) < min_area_px) continue;
+    // Nested regions (prints, a photo, a white strip inside a coloured outline) are one object.
+    cv::Mat component = with_holes_filled(labels == label);
+    // Cast shadows belong to no object.
+    {
+      cv::Mat inner_part;
+      cv::erode(component, inner_part,
+                cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
+      component = without_cast_shadow(
+          component, foreign_shadow(scene.shadow_like, scene.rect, paper, inner_part, {}), {});
+    }
+    if (cv::countNonZero(component) < min_area_px) continue;
+    // Touching objects of different colour are separated along their common edge.
+    for (const cv::Mat& part : split_touching_objects(component, scene.rect, {}))
+      if (auto object = segment_component(part, component & ~part))
+        objects.push_back(std::move(*object));
   }
   return without_nested(std::move(objects));
 }
