@@ -10,6 +10,8 @@ namespace camruler::io {
 namespace {
 
 constexpr const char* kFormat = "camruler-plane-1";
+constexpr int kMaxImageSide = 100000;     // pixels: far beyond any camera
+constexpr int kMaxBoardCorners = 100000;  // far beyond any printable board
 
 template <int R, int C>
 bool read_matx(const cv::FileNode& node, cv::Matx<double, R, C>& out) {
@@ -105,7 +107,7 @@ std::variant<plane::PlaneCalibration, std::string> read_plane_calibration(const 
     fs["corners_along_x"] >> c.corners_along_x;
     fs["corners_along_y"] >> c.corners_along_y;
     cv::Mat corners;
-    fs["corners_in_image"] >> corners;
+    read_small_matrix(fs["corners_in_image"], corners, 2 * kMaxBoardCorners);
     if (!corners.empty() && corners.cols == 2) {
       corners.convertTo(corners, CV_64F);
       for (int r = 0; r < corners.rows; ++r)
@@ -114,8 +116,11 @@ std::variant<plane::PlaneCalibration, std::string> read_plane_calibration(const 
     fs["rms_mm"] >> c.rms_mm;
     fs["up_sign"] >> c.up_sign;
     if (c.up_sign != 1) c.up_sign = -1;
-    if (c.image_size.area() <= 0 || !c.board.valid() || c.corners_along_x < 2 ||
-        c.corners_along_y < 2)
+    // Each side on its own: a corrupt file's sides multiplied can overflow.
+    const bool size_ok = c.image_size.width > 0 && c.image_size.height > 0 &&
+                         c.image_size.width <= kMaxImageSide &&
+                         c.image_size.height <= kMaxImageSide;
+    if (!size_ok || !c.board.valid() || c.corners_along_x < 2 || c.corners_along_y < 2)
       return path + " is incomplete (image size, board or corner counts missing)";
     plane::CameraPose pose;
     if (read_matx(fs["camera_matrix"], pose.camera_matrix) &&
