@@ -1,7 +1,5 @@
 #include "camruler/measure/cast_shadow.h"
 
-#include "camruler/measure/paper_illumination.h"
-
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -52,20 +50,10 @@ cv::Mat coloured_like(const cv::Mat& bgr_u8, const cv::Mat& paper, const cv::Mat
 }
 
 cv::Mat foreign_shadow(const cv::Mat& shadow_like, const cv::Mat& bgr_u8, const cv::Mat& paper,
-                       const cv::Mat& core, const CastShadowOptions& options) {
+                       const cv::Mat& core) {
   const cv::Mat own_colour = coloured_like(bgr_u8, paper, core);
-  if (cv::countNonZero(own_colour) > 0) return shadow_like & ~own_colour;
-  const cv::Mat luma = 1.0 - paper_luma_difference(bgr_u8, paper);
-  std::vector<float> values;
-  for (int y = 0; y < core.rows; ++y)
-    for (int x = 0; x < core.cols; ++x)
-      if (core.at<uchar>(y, x)) values.push_back(luma.at<float>(y, x));
-  if (values.empty()) return cv::Mat::zeros(shadow_like.size(), CV_8U);
-  auto mid = values.begin() + values.size() / 2;
-  std::nth_element(values.begin(), mid, values.end());
-  cv::Mat contrast;
-  cv::absdiff(luma, cv::Scalar(*mid), contrast);
-  return shadow_like & (contrast >= options.min_grey_contrast);
+  if (cv::countNonZero(own_colour) == 0) return cv::Mat::zeros(shadow_like.size(), CV_8U);
+  return shadow_like & ~own_colour;
 }
 
 cv::Mat with_holes_filled(const cv::Mat& mask) {

@@ -15,9 +15,6 @@ struct CastShadowOptions {
   // The object's own part must be this share of the region for the rest to be cut as shadow
   // (a grey or black object is shadow-coloured throughout and is kept whole).
   double min_own_fraction = 0.3;
-  // A grey object has no colour of its own to tell it from a shadow: then only shadow-like
-  // pixels at least this much lighter or darker than its core (luma ratio) are shadow.
-  double min_grey_contrast = 0.15;
 };
 
 // Pixels that could be paper in shadow (CV_8U, 255), from the luma ratio to paper and the
@@ -31,12 +28,11 @@ cv::Mat shadow_like_pixels(const cv::Mat& luma_ratio, const cv::Mat& chroma,
 // when the core is too grey to have a direction.
 cv::Mat coloured_like(const cv::Mat& bgr_u8, const cv::Mat& paper_bgr_f32, const cv::Mat& core);
 
-// The shadow-like pixels that cannot be the object's own surface in other light: not of the
-// colour of its `core` (coloured_like), or, for a grey core, clearly lighter or darker than it
-// (a dark grey object shades into shadow-like greys without any shadow).
+// The shadow-like pixels that cannot be the object's own surface in other light: those not of
+// the colour of its `core` (coloured_like). None for a grey core: a grey object shades into
+// shadow-like greys, under a glare or a gradient, without any shadow, so it is kept whole.
 cv::Mat foreign_shadow(const cv::Mat& shadow_like, const cv::Mat& bgr_u8,
-                       const cv::Mat& paper_bgr_f32, const cv::Mat& core,
-                       const CastShadowOptions& options);
+                       const cv::Mat& paper_bgr_f32, const cv::Mat& core);
 
 // `region` (CV_8U) without the shadow-like pixels outside its own part's convex hull (prints and
 // dark bands inside the outline stay). The region is returned unchanged when its own part is too

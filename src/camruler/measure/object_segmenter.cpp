@@ -469,8 +469,8 @@ std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,
       const cv::Mat fine_shadow = shadow_like_pixels(1.0f - luma_diff, chroma, {});
       // The coarse region's core is the object whatever its colour there (a pale band between
       // two dark parts): the threshold only places the boundary.
-      fine_mask = without_cast_shadow(
-          fine_mask | core, foreign_shadow(fine_shadow, fine_rect, fine_paper, core, {}), {});
+      fine_mask = without_cast_shadow(fine_mask | core,
+                                      foreign_shadow(fine_shadow, fine_rect, fine_paper, core), {});
       // Inside the outline, everything belongs to the object (a white strip, a photo).
       fine_mask = with_holes_filled(fine_mask);
     }
@@ -495,7 +495,7 @@ std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,
       cv::erode(component, inner_part,
                 cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
       component = without_cast_shadow(
-          component, foreign_shadow(scene.shadow_like, scene.rect, paper, inner_part, {}), {});
+          component, foreign_shadow(scene.shadow_like, scene.rect, paper, inner_part), {});
     }
     if (cv::countNonZero(component) < min_area_px) continue;
     // Touching objects of different colour are separated along their common edge.
