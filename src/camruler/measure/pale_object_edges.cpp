@@ -59,8 +59,8 @@ cv::Mat regions_enclosed_by_edges(const cv::Mat& luma_ratio, const cv::Mat& on_s
 
   cv::Mat labels, stats, centroids;
   const int count = cv::connectedComponentsWithStats(~barrier, labels, stats, centroids, 4, CV_32S);
-  // Regions that reach the edge of the sheet are the paper around the objects, unless they are
-  // small and unlike paper: a pale object lying across the sheet's edge.
+  // Regions that reach the edge of the sheet are the paper around the objects (a pale object
+  // across the edge is not told from a darkened corner of the paper this way).
   cv::Mat off_sheet_ring;
   cv::dilate(~on_sheet, off_sheet_ring, gap_kernel, cv::Point(-1, -1), 2);
   std::vector<bool> reaches_edge(size_t(count), false);
@@ -76,14 +76,11 @@ cv::Mat regions_enclosed_by_edges(const cv::Mat& luma_ratio, const cv::Mat& on_s
     }
   }
   const double min_area_px = options.min_area_mm2 * px_per_mm * px_per_mm;
-  const double sheet_area_px = cv::countNonZero(on_sheet);
   cv::Mat enclosed = cv::Mat::zeros(luma_ratio.size(), CV_8U);
   std::vector<uchar> keep(size_t(count), 0);
   for (int label = 1; label < count; ++label) {
     const double area = stats.at<int>(label, cv::CC_STAT_AREA);
-    const bool paper = reaches_edge[size_t(label)] &&
-                       (area > 0.25 * sheet_area_px ||
-                        unlike_paper[size_t(label)] < options.min_unlike_paper * area);
+    const bool paper = reaches_edge[size_t(label)];
     // Loops of handwriting and boxes drawn on the sheet enclose small regions of bare paper.
     const bool drawn_loop = unlike_paper[size_t(label)] < options.paper_like_departure * area &&
                             area < options.min_paper_like_area_mm2 * px_per_mm * px_per_mm;

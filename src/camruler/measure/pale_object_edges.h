@@ -17,9 +17,6 @@ struct EnclosedRegionOptions {
   double min_step = 0.012;
   // Gaps in an outline (where the card's edge is as bright as the paper) closed before filling.
   double gap_mm = 1.0;
-  // Mean brightness departure from paper above which a region reaching the sheet's edge is an
-  // object across that edge rather than paper.
-  double min_unlike_paper = 0.1;
   // A region whose mean brightness departs from paper's by less than this is bare paper inside
   // a loop of handwriting or a drawn box unless it is at least min_paper_like_area_mm2 (a white
   // card is far larger than any letter).
@@ -30,10 +27,9 @@ struct EnclosedRegionOptions {
 // `luma_ratio`: CV_32F, brightness / expected bare-paper brightness on a grid of `px_per_mm`;
 // `on_sheet`: CV_8U, the pixels known to be paper or objects on it. Returns CV_8U, 255 on every
 // region enclosed by an outline (its edge band included) that does not reach the border of
-// `on_sheet`, or reaches it but is small and unlike paper, so that the bare paper around objects
-// is never returned. Each region ends one pixel short of the outline's innermost edge pixels
-// (where the brightness changes fastest): on a white card, the inner side of the dark line that
-// its edge and contact shadow draw, so the top face.
+// `on_sheet`, so that the bare paper around objects is never returned. Each region ends one pixel
+// short of the outline's innermost edge pixels (where the brightness changes fastest): on a white
+// card, the inner side of the dark line that its edge and contact shadow draw, so the top face.
 cv::Mat regions_enclosed_by_edges(const cv::Mat& luma_ratio, const cv::Mat& on_sheet,
                                   double px_per_mm, const EnclosedRegionOptions& options);
 
