@@ -13,6 +13,7 @@
 #include "command.h"
 #include "exit_codes.h"
 #include "stereo_common.h"
+#include "stereo_render_eval.h"
 
 #include "camruler/io/image_loader.h"
 #include "camruler/stereo/box_occlusion.h"
@@ -41,7 +42,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct Options {
-  std::string kitti, middlebury, shared;
+  std::string kitti, middlebury, renders, shared;
   std::string method = "patches";
   bool per_object = false;
   bool no_occlusion = false;
@@ -126,7 +127,7 @@ struct KittiRow {
   double truth_occluded_percent = 0;  // rays through the 2D box that hit another box first
   bool truth_hidden = false;          // no ray sees the box first: the truth is its hidden surface
   bool matched = false;
-  std::string reason;
+  std::string reason, matched_by;
 };
 
 int eval_kitti(const std::string& dir, const stereo::MatchOptions& match, bool occlusion,
@@ -141,6 +142,7 @@ int eval_kitti(const std::string& dir, const stereo::MatchOptions& match, bool o
     if (e.path().extension() == ".txt") frames.push_back(e.path().stem().string());
   std::sort(frames.begin(), frames.end());
   std::vector<KittiRow> rows;
+  int without_truth = 0;
   for (const std::string& id : frames) {
     cv::Matx34d p2, p3;
     if (!read_kitti_calib((root / "calib" / (id + ".txt")).string(), p2, p3)) {
@@ -189,20 +191,26 @@ int eval_kitti(const std::string& dir, const stereo::MatchOptions& match, bool o
       row.center_m = boxes[i].bottom_centre_in_camera[2];
       const stereo::VisibleSurface truth =
           stereo::visible_surface_depth(boxes, i, o.box, f, p2(1, 1), p2(0, 2), p2(1, 2));
-      if (!truth.depth) continue;
+      if (!truth.depth) {  // no ray reaches the labelled box: nothing to score against
+        ++without_truth;
+        continue;
+      }
       row.truth_m = *truth.depth;
       row.truth_occluded_percent = 100.0 * truth.rays_occluded / std::max(1, truth.rays_hit);
       row.truth_hidden = truth.hidden;
       const stereo::StereoMatch& m = matches[i];
       row.matched = m.matched;
       row.reason = m.reason;
+      row.matched_by = m.matched_by;
       row.score = m.score;
       if (m.matched) {
         row.disparity = m.disparity_px;
         if (auto e = model.estimate(m.disparity_px, o.box.width, o.box.height))
           row.estimate_m = e->distance_mm / 1000;
-        else
+        else {
           row.matched = false;
+          row.reason = "the model has no distance for this disparity";
+        }
       }
       rows.push_back(row);
     }
@@ -210,6 +218,9 @@ int eval_kitti(const std::string& dir, const stereo::MatchOptions& match, bool o
   std::cout << "KITTI (" << dir << "): " << frames.size() << " frames, " << rows.size()
             << " labelled objects, left boxes from label_2, NCC method "
             << stereo::match_method_name(match.method) << ", pinhole Z = f B / d\n";
+  if (without_truth > 0)
+    std::cout << without_truth
+              << " labelled objects left out: no ray through their 2D box reaches their 3D box\n";
   if (per_object) {
     // occl%: share of the rays through the 2D box that hit another labelled box first (left out
     // of the truth); an H marks a box the labels say is hidden entirely.
@@ -222,9 +233,9 @@ int eval_kitti(const std::string& dir, const stereo::MatchOptions& match, bool o
                     r.truth_occluded_percent, r.truth_hidden ? "H" : " ", r.truth_m, r.center_m);
       std::cout << line;
       if (r.matched) {
-        std::snprintf(line, sizeof line, "%10.2f %9.2f %5.2f %6.1f\n", r.estimate_m, r.disparity,
+        std::snprintf(line, sizeof line, "%10.2f %9.2f %5.2f %6.1f", r.estimate_m, r.disparity,
                       r.score, stereo::accuracy_percent(r.estimate_m, r.truth_m));
-        std::cout << line;
+        std::cout << line << (r.matched_by == "patches" ? "" : "  by " + r.matched_by) << "\n";
       } else {
         std::cout << "unmatched: " << r.reason << "\n";
       }
@@ -377,16 +388,18 @@ int eval_middlebury(const std::string& dir, stereo::MatchOptions match) {
 
 // --- generated scenes --------------------------------------------------------------------------
 
-int eval_synthetic(uint64_t seed) {
+int eval_synthetic(uint64_t seed, const stereo::MatchOptions& match) {
   const char* names[] = {"pinhole", "linear", "mlp"};
   std::cout << "Generated stereo scenes: 640x480, f = 550 px, baseline 75 mm, reference object "
                "200 x 150 mm at 50, 65, ..., 200 cm; test objects 120x90, 160x110, 90x140 mm "
-               "across the image at 50, 60, ..., 200 cm; exact boxes, NCC whole-box match\n";
+               "across the image at 50, 60, ..., 200 cm; exact boxes, NCC method "
+            << stereo::match_method_name(match.method) << "\n";
   int rc = kExitOk;
   for (bool calibrated : {true, false}) {
     stereo::SyntheticStereoOptions options;
     options.calibrated = calibrated;
     options.seed = seed;
+    options.match.method = match.method;
     const stereo::SyntheticStereoReport r = stereo::evaluate_synthetic_stereo(options);
     std::cout << "\n"
               << (calibrated ? "calibrated (rectified with the rig's calibration)"
@@ -454,9 +467,13 @@ RunFn setup_eval_stereo(CLI::App& sub) {
   auto o = std::make_shared<Options>();
   sub.add_option("--kitti", o->kitti, "KITTI object folder (image_2 image_3 calib label_2)");
   sub.add_option("--middlebury", o->middlebury, "folder of Middlebury 2014 scenes");
+  sub.add_option("--renders", o->renders,
+                 "folder of rendered stereo pairs with synth-gt/1 truth (NNNN.json, NNNN.jpg, "
+                 "NNNN_right.jpg)");
   sub.add_option("--shared", o->shared,
-                 "shared data folder: uses data/kitti_dev, data/middlebury_dev");
-  sub.add_option("--method", o->method, "NCC matching on KITTI: patches or box (the paper's)")
+                 "shared data folder: uses data/kitti_dev, data/middlebury_dev, data/stereo_dev");
+  sub.add_option("--method", o->method,
+                 "NCC matching: patches (the whole box where too few match) or box (the paper's)")
       ->capture_default_str();
   sub.add_flag("--per-object", o->per_object, "print every KITTI object");
   sub.add_option("--foreground-quantile", o->foreground_quantile,
@@ -472,14 +489,16 @@ RunFn setup_eval_stereo(CLI::App& sub) {
   sub.add_flag("--synthetic", o->synthetic, "the paper's tables on generated stereo scenes");
   sub.add_option("--seed", o->seed, "seed of the generated scenes")->capture_default_str();
   return [o] {
-    std::string kitti = o->kitti, middlebury = o->middlebury;
+    std::string kitti = o->kitti, middlebury = o->middlebury, renders = o->renders;
     if (!o->shared.empty()) {
       if (kitti.empty()) kitti = (fs::path(o->shared) / "data" / "kitti_dev").string();
       if (middlebury.empty())
         middlebury = (fs::path(o->shared) / "data" / "middlebury_dev").string();
+      if (renders.empty()) renders = (fs::path(o->shared) / "data" / "stereo_dev").string();
     }
-    if (kitti.empty() && middlebury.empty() && !o->synthetic) {
-      std::cerr << "camruler eval stereo: give --synthetic, --kitti, --middlebury or --shared.\n";
+    if (kitti.empty() && middlebury.empty() && renders.empty() && !o->synthetic) {
+      std::cerr << "camruler eval stereo: give --synthetic, --kitti, --middlebury, --renders or "
+                   "--shared.\n";
       return int(kExitUsage);
     }
     stereo::MatchOptions match;
@@ -496,7 +515,7 @@ RunFn setup_eval_stereo(CLI::App& sub) {
     match.patch_grid = o->patch_grid;
     int rc = kExitOk;
     if (o->synthetic) {
-      rc = std::max(rc, eval_synthetic(o->seed));
+      rc = std::max(rc, eval_synthetic(o->seed, match));
       if (!kitti.empty() || !middlebury.empty()) std::cout << "\n";
     }
     if (!kitti.empty()) {
@@ -505,6 +524,14 @@ RunFn setup_eval_stereo(CLI::App& sub) {
         return int(kExitInput);
       }
       rc = std::max(rc, eval_kitti(kitti, match, !o->no_occlusion, o->per_object));
+    }
+    if (!renders.empty()) {
+      if (!fs::is_directory(renders)) {
+        std::cerr << "camruler eval stereo: " << renders << " is not a folder\n";
+        return int(kExitInput);
+      }
+      if (!kitti.empty()) std::cout << "\n";
+      rc = std::max(rc, eval_stereo_renders(renders, match, o->per_object));
     }
     if (!middlebury.empty()) {
       if (!fs::exists(middlebury)) {

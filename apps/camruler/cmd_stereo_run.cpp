@@ -48,7 +48,7 @@ struct Options {
   std::string tracker = "botsort";
   std::string distance_model = "pinhole";
   double focal_px = 0, baseline_mm = 0;
-  std::string method = "box";
+  std::string method = "patches";
   int band_px = -1;
   double min_score = 0.5;
   double max_disparity = 0;
@@ -105,7 +105,9 @@ RunFn setup_stereo_run(CLI::App& sub) {
       ->capture_default_str();
   sub.add_option("--focal", o->focal_px, "focal length in px for pinhole without --calib");
   sub.add_option("--baseline", o->baseline_mm, "baseline in mm for pinhole without --calib");
-  sub.add_option("--method", o->method, "NCC matching: box (the paper's whole box) or patches")
+  sub.add_option("--method", o->method,
+                 "NCC matching: patches (a grid of patches on the object, the whole box where "
+                 "too few match) or box (the paper's whole box)")
       ->capture_default_str();
   sub.add_option("--band", o->band_px,
                  "rows searched above and below (default 3 rectified, 5% of the height otherwise)");
@@ -439,6 +441,7 @@ RunFn setup_stereo_run(CLI::App& sub) {
         std::string label = "#" + std::to_string(obj.id);
         if (m.matched) {
           ++matched_total;
+          j["matched_by"] = m.matched_by;
           j["box_right"] = box_json(m.box_in_right);
           j["disparity_px"] = std::round(m.disparity_px * 1000) / 1000;
           j["disparity_paper_px"] = m.disparity_paper_px;

@@ -1,6 +1,7 @@
 #include "camruler/stereo/box_occlusion.h"
 #include "camruler/stereo/ncc_matcher.h"
 #include "camruler/stereo/visible_surface.h"
+#include "stereo_test_images.h"
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -10,22 +11,9 @@
 namespace camruler::stereo {
 namespace {
 
+using test_images::shifted;
 cv::Mat texture(cv::Size size, uint64_t seed) {
-  cv::RNG rng(seed);
-  cv::Mat noise(size, CV_32F);
-  rng.fill(noise, cv::RNG::UNIFORM, 0, 255);
-  cv::GaussianBlur(noise, noise, cv::Size(0, 0), 2.0);
-  cv::normalize(noise, noise, 20, 235, cv::NORM_MINMAX);
-  cv::Mat out;
-  noise.convertTo(out, CV_8U);
-  return out;
-}
-
-cv::Mat shifted(const cv::Mat& image, double shift) {
-  cv::Mat out;
-  cv::warpAffine(image, out, cv::Matx23d(1, 0, -shift, 0, 1, 0), image.size(), cv::INTER_CUBIC,
-                 cv::BORDER_REFLECT);
-  return out;
+  return test_images::texture(size, seed);
 }
 
 // A generated pair: a background at disparity 5, a far object (disparity 15) and a nearer one

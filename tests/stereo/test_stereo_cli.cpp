@@ -90,6 +90,7 @@ TEST_F(StereoCli, SuppliedBoxesAreMeasuredWithTheirIds) {
   const auto& object = frame["objects"][0];
   EXPECT_EQ(object["id"], 7);
   EXPECT_TRUE(object["matched"]);
+  EXPECT_EQ(object["matched_by"], "patches");  // the default method
   EXPECT_NEAR(object["disparity_px"].get<double>(), 6.0, 0.1);
   EXPECT_NEAR(object["distance_mm"].get<double>(), 5000, 50);  // 500 px * 60 mm / 6 px
   EXPECT_NEAR(object["width_mm"].get<double>(), 500, 5);       // 50 px * 5000 mm / 500 px

@@ -97,12 +97,16 @@ std::vector<cv::Rect> lay_out_patches(const cv::Rect& templ, const cv::Mat& visi
   const cv::Rect inner(int(std::lround(templ.x + (templ.width - inner_w) / 2)),
                        int(std::lround(templ.y + (templ.height - inner_h) / 2)),
                        std::max(1, int(inner_w)), std::max(1, int(inner_h)));
-  const int cells = std::max(1, std::min(grid, int(std::min(inner_w, inner_h) / 7)));
-  int pw = std::max(7, int(inner_w / cells)), ph = std::max(7, int(inner_h / cells));
+  // Cells per axis: a tall narrow box (a person, a bottle) gets one column of several patches,
+  // not a single patch.
+  const int cells_x = std::max(1, std::min(grid, int(inner_w / 7)));
+  const int cells_y = std::max(1, std::min(grid, int(inner_h / 7)));
+  int pw = std::max(7, int(inner_w / cells_x)), ph = std::max(7, int(inner_h / cells_y));
   std::vector<cv::Rect> patches;
   for (;;) {
     patches.clear();
-    const bool full = pw * cells <= inner.width + 1 && !any_hidden;
+    const bool full =
+        pw * cells_x <= inner.width + 1 && ph * cells_y <= inner.height + 1 && !any_hidden;
     const int sx = full ? pw : std::max(3, pw / 2), sy = full ? ph : std::max(3, ph / 2);
     for (int y = inner.y; y + ph <= inner.y + inner.height + sy / 2; y += sy)
       for (int x = inner.x; x + pw <= inner.x + inner.width + sx / 2; x += sx) {
@@ -208,8 +212,14 @@ Measured disparity_from_patches(const std::vector<cv::Rect>& patches,
     scores.push_back(results[k].score);
     rows.push_back(results[k].row);
   }
+  if (patches.empty()) {
+    match.reason = "no patch fits in the part of the box that shows";
+    return {};
+  }
   if (disparities.size() < 3) {
-    match.reason = "too few patches of the box matched above the score gate";
+    match.reason = "too few patches matched: " + std::to_string(disparities.size()) + " of " +
+                   std::to_string(patches.size()) +
+                   " (each must pass the score gate and the left-right check)";
     return {};
   }
   // The mode: the disparity with the most others within a tolerance; ties go to the nearer.
@@ -299,6 +309,74 @@ Measured match_patches(const cv::Mat& left_gray, const cv::Mat& right_gray, cons
   return disparity_from_patches(patches, results, templ, visible, options, match);
 }
 
+// The whole box as a fallback for the patches, with their left-right check: its match, searched
+// back in the left image, must return to the box within 1 px.
+Measured match_whole_box_checked(const cv::Mat& left_gray, const cv::Mat& right_gray,
+                                 const cv::Rect& templ, double dmin, double dmax,
+                                 const MatchOptions& options, StereoMatch& match) {
+  const Measured m = match_whole_box(left_gray, right_gray, templ, dmin, dmax, options, match);
+  if (!m.ok || !options.left_right_check) return m;
+  if (back_match_agrees(left_gray, right_gray, templ, templ.x - m.disparity, dmin, dmax,
+                        options.band_px, 1.0, options.coarse_above_px))
+    return m;
+  match.reason = "the whole box's match does not lead back to it (left-right check)";
+  return {};
+}
+
+// The whole box on both images smoothed over the rows it is searched in (the box's rows and
+// the band, and the blur's reach).
+Measured match_whole_box_smoothed(const cv::Mat& left_gray, const cv::Mat& right_gray,
+                                  const cv::Rect& templ, double dmin, double dmax,
+                                  const MatchOptions& options, StereoMatch& match) {
+  const double sigma = options.fallback_smoothing_sigma;
+  const int reach = options.band_px + int(std::ceil(3 * sigma)) + 1;
+  const int y0 = std::max(0, templ.y - reach);
+  const int y1 = std::min(left_gray.rows, templ.y + templ.height + reach);
+  const cv::Rect rows(0, y0, left_gray.cols, y1 - y0);
+  cv::Mat left_smooth, right_smooth;
+  cv::GaussianBlur(left_gray(rows), left_smooth, cv::Size(), sigma);
+  cv::GaussianBlur(right_gray(rows), right_smooth, cv::Size(), sigma);
+  return match_whole_box_checked(left_smooth, right_smooth, templ - cv::Point(0, y0), dmin, dmax,
+                                 options, match);
+}
+
+// kPatches, and when too few patches match, the whole box (see whole_box_fallback).
+Measured match_patches_or_box(const cv::Mat& left_gray, const cv::Mat& right_gray,
+                              const cv::Rect& templ, double dmin, double dmax,
+                              const MatchOptions& options,
+                              const std::vector<cv::Rect2d>& hidden_in_left, StereoMatch& match) {
+  const Measured patches =
+      match_patches(left_gray, right_gray, templ, dmin, dmax, options, hidden_in_left, match);
+  if (patches.ok || !options.whole_box_fallback) return patches;
+  // Where nearer boxes hide part of this one, the whole box would measure them.
+  const cv::Rect2d templ_area(templ);
+  for (const cv::Rect2d& h : hidden_in_left)
+    if ((h & templ_area).area() > 0) {
+      match.reason = "occluded by the boxes in front of it: " + match.reason;
+      return patches;
+    }
+  const std::string why_patches = match.reason;
+  // The whole box searches only where all of it would still show in the right image.
+  const double box_dmax = options.max_disparity_px > 0 ? dmax : double(templ.x);
+  if (box_dmax < dmin) return patches;
+  StereoMatch box;
+  Measured m = match_whole_box_checked(left_gray, right_gray, templ, dmin, box_dmax, options, box);
+  std::string by = "box (" + why_patches + ")";
+  if (!m.ok && options.fallback_smoothing_sigma > 0) {
+    box = StereoMatch{};
+    m = match_whole_box_smoothed(left_gray, right_gray, templ, dmin, box_dmax, options, box);
+    by = "box on smoothed images (" + why_patches + ")";
+  }
+  box.patch_range_narrowed = match.patch_range_narrowed;
+  if (!m.ok) {
+    match.reason = why_patches + "; the whole box did not match either: " + box.reason;
+    return m;
+  }
+  match = box;
+  match.matched_by = by;
+  return m;
+}
+
 }  // namespace
 
 StereoMatch match_in_right(const cv::Mat& left_gray, const cv::Mat& right_gray,
@@ -340,11 +418,12 @@ StereoMatch match_in_right(const cv::Mat& left_gray, const cv::Mat& right_gray,
     return match;
   }
 
-  const Measured m =
-      whole
-          ? match_whole_box(left_gray, right_gray, templ, dmin, dmax, options, match)
-          : match_patches(left_gray, right_gray, templ, dmin, dmax, options, hidden_in_left, match);
+  const Measured m = whole
+                         ? match_whole_box(left_gray, right_gray, templ, dmin, dmax, options, match)
+                         : match_patches_or_box(left_gray, right_gray, templ, dmin, dmax, options,
+                                                hidden_in_left, match);
   if (!m.ok) return match;
+  if (match.matched_by.empty()) match.matched_by = whole ? "box" : "patches";
   if (!(m.disparity > 0)) {
     match.reason = "zero or negative disparity (the object is at infinity or the match is wrong)";
     return match;

@@ -37,7 +37,16 @@ struct MatchOptions {
   // kPatches: a patch_grid x patch_grid grid over the central inner_fraction of the box.
   int patch_grid = 6;
   double inner_fraction = 0.8;
-  double min_patch_stddev = 4.0;  // grey levels; flatter patches match anywhere and are skipped
+  // A patch flatter than this (grey levels; 8-bit rounding alone spreads 0.29) has nothing left
+  // to correlate and is skipped. Fainter texture than the eye sees still matches: the score gate
+  // and the left-right check, not the contrast, decide whether it carries the match.
+  double min_patch_stddev = 0.5;
+  // kPatches: when too few patches match (no texture inside the box, or sensor noise in a dim
+  // scene that drowns a small patch's texture), the whole box is matched instead, then the whole
+  // box on the images smoothed by a Gaussian of this sigma (px; 0: not), which averages the
+  // per-pixel noise away and keeps the object's outline. StereoMatch::matched_by says which.
+  bool whole_box_fallback = true;
+  double fallback_smoothing_sigma = 1.0;
   // kPatches: a patch counts only when its match, searched back in the left image, returns to
   // it within 1 px (the left-right consistency check; rejects ambiguous small patches).
   bool left_right_check = true;
@@ -70,6 +79,9 @@ struct StereoMatch {
   double row_offset_px = 0;           // vertical shift of the match (near 0 when rectified)
   int patches_used = 0;               // kPatches: patches that passed the gates
   bool patch_range_narrowed = false;  // kPatches: searched around the whole box's disparity only
+  // What gave the disparity: "box", "patches", "box (too few patches matched)" or
+  // "box on smoothed images (too few patches matched)"; empty when unmatched.
+  std::string matched_by;
 };
 
 // left_gray and right_gray: CV_8UC1 of the same size; box_in_left in left pixels.
