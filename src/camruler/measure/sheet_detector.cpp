@@ -138,7 +138,8 @@ void resolve_rivals(std::vector<Evaluated>& evaluated) {
   double rival = 0;
   for (size_t i = 1; i < evaluated.size(); ++i) {
     const SheetDetection& e = evaluated[i].det;
-    if (!same_sheet(best, e) && !nested_in(e, best) &&
+    // Outlines nested either way were weighed above.
+    if (!same_sheet(best, e) && !nested_in(e, best) && !nested_in(best, e) &&
         quads_overlap(best.corners_in_image, e.corners_in_image))
       rival = std::max(rival, e.confidence);
   }
