@@ -475,7 +475,7 @@ RunFn setup_eval_stereo(CLI::App& sub) {
   sub.add_option("--method", o->method,
                  "NCC matching: patches (the whole box where too few match) or box (the paper's)")
       ->capture_default_str();
-  sub.add_flag("--per-object", o->per_object, "print every KITTI object");
+  sub.add_flag("--per-object", o->per_object, "print every object (KITTI, renders)");
   sub.add_option("--foreground-quantile", o->foreground_quantile,
                  "KITTI, patches: the quantile of the mode's cluster reported (0.5 median, 1 max)")
       ->capture_default_str()
