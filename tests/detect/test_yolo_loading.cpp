@@ -66,6 +66,12 @@ TEST(NamesLiteral, ParsesUltralyticsDicts) {
   EXPECT_EQ(parse_names_literal("{0: 'open"), std::nullopt);
 }
 
+// Found by the yolo_graph fuzz harness: an id too long for an int threw out of the parser.
+TEST(NamesLiteral, AnIdTooLongForAClassIndexIsRefusedNotThrown) {
+  EXPECT_EQ(parse_names_literal("{0: 'persz'44444444444444444P%}"), std::nullopt);
+  EXPECT_EQ(parse_names_literal("{99999999999999999999: 'x'}"), std::nullopt);
+}
+
 class HeadCut : public ::testing::TestWithParam<int64_t> {};
 
 TEST_P(HeadCut, LoadsBothSplitFormsAndDecodesInCpp) {

@@ -284,7 +284,8 @@ std::optional<std::vector<std::string>> parse_names_literal(const std::string& t
     if (i < s.size() && s[i] == '}') break;
     std::size_t start = i;
     while (i < s.size() && std::isdigit((unsigned char)s[i])) ++i;
-    if (start == i) return std::nullopt;
+    // A class index has a few digits; a longer run cannot be one (and would overflow an int).
+    if (start == i || i - start > 6) return std::nullopt;
     const int id = std::stoi(s.substr(start, i - start));
     skip_space();
     if (i >= s.size() || s[i] != ':') return std::nullopt;
