@@ -186,4 +186,45 @@ TEST_F(StereoCli, PatchesMeasureAnOccludedBoxAtItsOwnDepth) {
   }
 }
 
+TEST_F(StereoCli, RenderedPairsWithSynthGtTruthAreEvaluated) {
+  // One rendered pair of the synth-gt/1 stereo kind: the setup's texture at disparity 6 seen by a
+  // rectified rig of f 500 px and B 60 mm, so every point lies at Z = 5000 mm. A second truth
+  // file of another kind is skipped with a sentence, not read as a scene.
+  fs::create_directories(dir_ / "renders");
+  fs::copy_file(dir_ / "l" / "f1.png", dir_ / "renders" / "0000.png");
+  fs::copy_file(dir_ / "r" / "f1.png", dir_ / "renders" / "0000_right.png");
+  nlohmann::json truth = {{"schema", "synth-gt/1"},
+                          {"mode", "stereo"},
+                          {"image", "0000.png"},
+                          {"image_right", "0000_right.png"},
+                          {"rig",
+                           {{"rectified", true},
+                            {"baseline_mm", 60.0},
+                            {"K", {{500, 0, 80}, {0, 500, 60}, {0, 0, 1}}}}},
+                          {"objects",
+                           {{{"id", 0},
+                             {"label", "box"},
+                             {"shape", "box"},
+                             {"left", {{"bbox_px", {39.5, 29.5, 89.5, 69.5}}}},
+                             {"front_face",
+                              {{"Z_left_mm", 5000.0},
+                               {"width_mm", 500.0},
+                               {"height_mm", 400.0},
+                               {"cos_angle_to_left_camera", 1.0}}}}}}};
+  std::ofstream(dir_ / "renders" / "0000.json") << truth.dump();
+  std::ofstream(dir_ / "renders" / "0001.json") << R"({"schema":"synth-gt/1","mode":"mono"})";
+  const Result r = run("eval stereo --renders " + path("renders") + " --per-object");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("1 pairs, 1 objects"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("0001.json: not a synth-gt/1 stereo scene, skipped"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("no result    0 of 1"), std::string::npos) << r.out;
+  // 50 x 40 px at 5000 mm and f 500: 500 x 400 mm; the disparity within 0.1 px of 6.
+  for (const char* figure : {"distance     1 objects  ", "width        1 objects  "}) {
+    const size_t at = r.out.find(figure);
+    ASSERT_NE(at, std::string::npos) << r.out;
+    EXPECT_GT(std::stod(r.out.substr(at + std::string(figure).size())), 98.3) << r.out;
+  }
+}
+
 }  // namespace
