@@ -44,11 +44,11 @@ void expect_patches_find(const Pair& p, cv::Rect where, double disparity, int mi
 }
 
 TEST(PatchFallback, FaintTextureIsMatchedByThePatches) {
-  // The object's texture spans 4 grey levels (patch spread about 1): below what the eye sees,
+  // The object's texture spans 10 grey levels (patch spread about 2): below what the eye sees,
   // but the same in both views, so it correlates.
   const cv::Rect where(300, 150, 160, 200);
   const Pair p = object_on_background(texture({800, 480}, 1, 20, 235),
-                                      texture({800, 480}, 2, 126, 130), where, 10, 47);
+                                      texture({800, 480}, 2, 123, 133), where, 10, 47);
   expect_patches_find(p, where, 47, 10);
 }
 

@@ -37,10 +37,10 @@ struct MatchOptions {
   // kPatches: a patch_grid x patch_grid grid over the central inner_fraction of the box.
   int patch_grid = 6;
   double inner_fraction = 0.8;
-  // A patch flatter than this (grey levels; 8-bit rounding alone spreads 0.29) has nothing left
-  // to correlate and is skipped. Fainter texture than the eye sees still matches: the score gate
-  // and the left-right check, not the contrast, decide whether it carries the match.
-  double min_patch_stddev = 0.5;
+  // A patch flatter than this (grey levels; the whole box's own "no texture" limit) is skipped.
+  // Fainter texture than the eye sees still matches: the score gate and the left-right check,
+  // not the contrast, decide whether a textured patch carries the match.
+  double min_patch_stddev = 1.0;
   // kPatches: when too few patches match (no texture inside the box, or sensor noise in a dim
   // scene that drowns a small patch's texture), the whole box is matched instead, then the whole
   // box on the images smoothed by a Gaussian of this sigma (px; 0: not), which averages the
