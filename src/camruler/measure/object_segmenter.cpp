@@ -161,12 +161,13 @@ cv::Mat grow_onto_table(const cv::Mat& rect, const cv::Mat& component, const cv:
 
 // Paper-coloured darkening in a ring around the object, relative to its area.
 double shadow_fraction(const cv::Mat& component, const cv::Mat& diff, const cv::Mat& on_sheet,
-                       double object_threshold) {
+                       const cv::Mat& shadow_like, double object_threshold) {
   cv::Mat ring_outer, ring_inner;
   cv::dilate(component, ring_outer, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(21, 21)));
-  cv::dilate(component, ring_inner, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
+  cv::dilate(component, ring_inner, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(3, 3)));
   const cv::Mat ring = ring_outer & ~ring_inner & on_sheet;
-  const cv::Mat shadowish = (diff > 0.07) & (diff <= object_threshold) & ring;
+  // Soft shadows are weaker than objects; a sharp one cut off the object is shadow-like.
+  const cv::Mat shadowish = (diff > 0.07) & ((diff <= object_threshold) | shadow_like) & ring;
   return double(cv::countNonZero(shadowish)) / std::max(1, cv::countNonZero(component));
 }
 
@@ -382,8 +383,8 @@ std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,
     if (object.overhangs_sheet)
       full_component =
           grow_onto_table(scene.rect, component, on_sheet, sheet_inner, box, int(m * c_ppm));
-    object.shadow_fraction =
-        shadow_fraction(full_component, diff, on_sheet, options.object_threshold);
+    object.shadow_fraction = shadow_fraction(full_component, diff, on_sheet, scene.shadow_like,
+                                             options.object_threshold);
 
     // Fine pass.
     const cv::Rect cbox = cv::boundingRect(full_component);
