@@ -98,8 +98,16 @@ cv::Mat regions_enclosed_by_edges(const cv::Mat& luma_ratio, const cv::Mat& on_s
   cv::Mat filled_labels;
   const int filled =
       cv::connectedComponentsWithStats(out, filled_labels, stats, centroids, 8, CV_32S);
+  // One pass over the pixels, not one per small region (a written sheet has hundreds).
+  std::vector<uchar> too_small(size_t(filled), 0);
   for (int label = 1; label < filled; ++label)
-    if (stats.at<int>(label, cv::CC_STAT_AREA) < min_area_px) out.setTo(0, filled_labels == label);
+    too_small[size_t(label)] = stats.at<int>(label, cv::CC_STAT_AREA) < min_area_px;
+  for (int y = 0; y < out.rows; ++y) {
+    const int* l = filled_labels.ptr<int>(y);
+    uchar* o = out.ptr<uchar>(y);
+    for (int x = 0; x < out.cols; ++x)
+      if (too_small[size_t(l[x])]) o[x] = 0;
+  }
   return out;
 }
 
