@@ -4,6 +4,7 @@
 #include "camruler/io/image_loader.h"
 #include "camruler/io/locate_json.h"
 #include "camruler/plane/locate.h"
+#include "camruler/server/upload_checks.h"
 
 #include <memory>
 #include <mutex>
@@ -68,10 +69,7 @@ UploadHandler make_locate_handler(LocateServiceOptions options) {
     auto decoded = io::decode_image(std::vector<uint8_t>(upload.bytes.begin(), upload.bytes.end()),
                                     upload.name, load);
     if (auto* error = std::get_if<io::LoadError>(&decoded)) {
-      const int status = error->kind == io::LoadErrorKind::kTooLarge     ? 413
-                         : error->kind == io::LoadErrorKind::kNotAnImage ? 415
-                                                                         : 400;
-      return api_error(status, status == 415 ? "unsupported_media_type" : "bad_image",
+      return api_error(upload_error_status(error->kind), upload_error_code(error->kind),
                        error->message);
     }
     const cv::Mat& bgr = std::get<cv::Mat>(decoded);

@@ -6,6 +6,7 @@
 #include "camruler/io/measure_json.h"
 #include "camruler/io/measure_photo.h"
 #include "camruler/measure/box_object.h"
+#include "camruler/server/upload_checks.h"
 
 #include <charconv>
 #include <cmath>
@@ -25,33 +26,6 @@ std::optional<double> parse_number(const std::string& text) {
 
 ApiReply bad_field(const std::string& field, const std::string& why) {
   return api_error(400, "bad_field", "The field '" + field + "' " + why);
-}
-
-int load_error_status(io::LoadErrorKind kind) {
-  switch (kind) {
-    case io::LoadErrorKind::kTooLarge:
-      return 413;
-    case io::LoadErrorKind::kNotAnImage:
-      return 415;
-    default:
-      return 400;
-  }
-}
-
-const char* load_error_code(io::LoadErrorKind kind) {
-  switch (kind) {
-    case io::LoadErrorKind::kEmpty:
-      return "empty_upload";
-    case io::LoadErrorKind::kTruncated:
-      return "truncated_image";
-    case io::LoadErrorKind::kTooLarge:
-      return "image_too_large";
-    case io::LoadErrorKind::kNotAnImage:
-      return "unsupported_media_type";
-    case io::LoadErrorKind::kNotFound:
-      break;
-  }
-  return "bad_image";
 }
 
 }  // namespace
@@ -187,7 +161,7 @@ UploadHandler make_measure_handler(MeasureServiceOptions options) {
     auto measured = io::measure_photo(
         std::vector<uint8_t>(upload.bytes.begin(), upload.bytes.end()), upload.name, photo);
     if (auto* error = std::get_if<io::LoadError>(&measured))
-      return api_error(load_error_status(error->kind), load_error_code(error->kind),
+      return api_error(upload_error_status(error->kind), upload_error_code(error->kind),
                        error->message);
     const measure::MeasureReport& report = std::get<io::PhotoMeasurement>(measured).report;
     ApiReply reply{200, io::measure_report_to_json(report, request.unit, upload.name)};
