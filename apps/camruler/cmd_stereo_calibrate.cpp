@@ -7,6 +7,7 @@
 #include "stereo_common.h"
 #include "stereo_input.h"
 
+#include "camruler/io/calibration_file.h"
 #include "camruler/io/stereo_calibration_io.h"
 #include "camruler/stereo/board_calibration.h"
 
@@ -34,7 +35,7 @@ bool read_image_list(const std::string& path, std::vector<std::string>& left,
                      std::vector<std::string>& right, std::string& error) {
   cv::FileStorage fs;
   try {
-    if (!fs.open(path, cv::FileStorage::READ)) {
+    if (!io::open_calibration_file(path, fs)) {
       error = "cannot read the image list " + path;
       return false;
     }

@@ -62,6 +62,14 @@ TEST(FuzzRegressions, PlaneCalibrationWithALyingMatrixIsAnError) {
   EXPECT_TRUE(std::get<plane::CameraIntrinsics>(read).distortion.empty());
 }
 
+TEST(FuzzRegressions, ASecondYamlDirectiveIsAnErrorNotAHang) {
+  // OpenCV's YAML parser never returned on this (found as a fuzzer timeout).
+  const std::string path = written("directive.yml", "%YAML:1.0\n---%YAML:1.0\n----\n");
+  EXPECT_TRUE(std::holds_alternative<std::string>(read_plane_calibration(path)));
+  EXPECT_TRUE(std::holds_alternative<std::string>(read_stereo_calibration(path)));
+  EXPECT_TRUE(std::holds_alternative<std::string>(read_camera_intrinsics(path)));
+}
+
 TEST(FuzzRegressions, HugeMotCoordinatesSurviveARoundTrip) {
   // format_mot cut this line at 256 characters, so the file it wrote could not be read back.
   const std::string text = "1,-1,1" + std::string(300, '2') + ",120,35,80,0.4,-1,-1,-1\n";

@@ -1,5 +1,6 @@
 #include "camruler/io/plane_calibration_io.h"
 
+#include "camruler/io/calibration_file.h"
 #include "camruler/io/file_storage_matrix.h"
 
 #include <opencv2/core.hpp>
@@ -78,8 +79,8 @@ std::variant<plane::PlaneCalibration, std::string> read_plane_calibration(const 
   if (!std::filesystem::exists(path))
     return "the plane calibration file " + path + " does not exist";
   try {
-    cv::FileStorage fs(path, cv::FileStorage::READ);
-    if (!fs.isOpened()) return path + " is not a readable YAML/XML file";
+    cv::FileStorage fs;
+    if (!open_calibration_file(path, fs)) return path + " is not a readable YAML/XML file";
     std::string format;
     fs["format"] >> format;
     if (format != kFormat)
@@ -150,8 +151,8 @@ std::variant<plane::PlaneCalibration, std::string> read_plane_calibration(const 
 std::variant<plane::CameraIntrinsics, std::string> read_camera_intrinsics(const std::string& path) {
   if (!std::filesystem::exists(path)) return "the intrinsics file " + path + " does not exist";
   try {
-    cv::FileStorage fs(path, cv::FileStorage::READ);
-    if (!fs.isOpened()) return path + " is not a readable YAML/XML file";
+    cv::FileStorage fs;
+    if (!open_calibration_file(path, fs)) return path + " is not a readable YAML/XML file";
     plane::CameraIntrinsics in;
     const char* k_keys[] = {"camera_matrix", "M1", "K"};
     const char* d_keys[] = {"distortion_coefficients", "D1", "D"};

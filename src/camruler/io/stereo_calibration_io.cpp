@@ -1,5 +1,6 @@
 #include "camruler/io/stereo_calibration_io.h"
 
+#include "camruler/io/calibration_file.h"
 #include "camruler/io/file_storage_matrix.h"
 
 #include <opencv2/core.hpp>
@@ -93,7 +94,7 @@ std::variant<stereo::StereoCalibration, std::string> read_stereo_calibration(
   if (merge_into) c = *merge_into;
   cv::FileStorage fs;
   try {
-    if (!fs.open(path, cv::FileStorage::READ)) return open_error(path);
+    if (!open_calibration_file(path, fs)) return open_error(path);
   } catch (const std::exception&) {
     return open_error(path);
   }
@@ -157,7 +158,7 @@ std::variant<stereo::CameraCalibration, std::string> read_camera_calibration(
     const std::string& path) {
   cv::FileStorage fs;
   try {
-    if (!fs.open(path, cv::FileStorage::READ)) return open_error(path);
+    if (!open_calibration_file(path, fs)) return open_error(path);
   } catch (const std::exception&) {
     return open_error(path);
   }

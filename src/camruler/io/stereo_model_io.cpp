@@ -1,5 +1,7 @@
 #include "camruler/io/stereo_model_io.h"
 
+#include "camruler/io/calibration_file.h"
+
 #include <opencv2/core.hpp>
 
 #include <filesystem>
@@ -46,7 +48,7 @@ std::variant<stereo::DistanceModel, std::string> read_distance_model(const std::
   if (!std::filesystem::exists(path)) return "model file " + path + " does not exist";
   cv::FileStorage fs;
   try {
-    if (!fs.open(path, cv::FileStorage::READ)) return bad;
+    if (!open_calibration_file(path, fs)) return bad;
     std::string name;
     fs["model"] >> name;
     const auto kind = stereo::parse_model_kind(name);
