@@ -26,9 +26,11 @@ camruler_fuzzer(image_loader
   LIBS opencv_imgcodecs opencv_core PkgConfig::FUZZ_CODECS)
 camruler_fuzzer(mot_reader SOURCES ${src}/io/mot_io.cpp LIBS opencv_core)
 camruler_fuzzer(stereo_calibration
-  SOURCES ${src}/io/stereo_calibration_io.cpp ${src}/io/file_storage_matrix.cpp LIBS opencv_core)
+  SOURCES ${src}/io/stereo_calibration_io.cpp ${src}/io/file_storage_matrix.cpp
+  ${src}/io/calibration_file.cpp LIBS opencv_core)
 camruler_fuzzer(plane_calibration
-  SOURCES ${src}/io/plane_calibration_io.cpp ${src}/io/file_storage_matrix.cpp LIBS opencv_core)
+  SOURCES ${src}/io/plane_calibration_io.cpp ${src}/io/file_storage_matrix.cpp
+  ${src}/io/calibration_file.cpp LIBS opencv_core)
 camruler_fuzzer(yolo_graph SOURCES ${src}/detect/yolo_graph.cpp
   LIBS onnx_proto protobuf::libprotobuf opencv_core)
 camruler_fuzzer(tracker_config SOURCES ${src}/track/tracker_config.cpp LIBS opencv_core)
