@@ -62,12 +62,15 @@ TEST(FuzzRegressions, PlaneCalibrationWithALyingMatrixIsAnError) {
   EXPECT_TRUE(std::get<plane::CameraIntrinsics>(read).distortion.empty());
 }
 
-TEST(FuzzRegressions, ASecondYamlDirectiveIsAnErrorNotAHang) {
+TEST(FuzzRegressions, StrayYamlDirectivesAndMarkersAreAnErrorNotAHang) {
   // OpenCV's YAML parser never returned on this (found as a fuzzer timeout).
   const std::string path = written("directive.yml", "%YAML:1.0\n---%YAML:1.0\n----\n");
+  const std::string marker =
+      written("marker.yml", "%YAML:1.0matrix: !!opencv-matrix\n   rows: 3\n----[[[[\nf");
   EXPECT_TRUE(std::holds_alternative<std::string>(read_plane_calibration(path)));
   EXPECT_TRUE(std::holds_alternative<std::string>(read_stereo_calibration(path)));
   EXPECT_TRUE(std::holds_alternative<std::string>(read_camera_intrinsics(path)));
+  EXPECT_TRUE(std::holds_alternative<std::string>(read_plane_calibration(marker)));
 }
 
 TEST(FuzzRegressions, HugeMotCoordinatesSurviveARoundTrip) {

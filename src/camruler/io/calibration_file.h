@@ -1,7 +1,7 @@
 // Opening a calibration or model file (YAML, XML or JSON) with OpenCV's FileStorage after the
-// checks its parser does not make. OpenCV's YAML parser never returns on some malformed files (a
-// second "%YAML" directive inside the document), and reads a file of any size whole; these files
-// are a few kilobytes.
+// checks its parser does not make. OpenCV's YAML parser never returns on some malformed files
+// (stray directives and document markers), and reads a file of any size whole; these files are a
+// few kilobytes.
 #pragma once
 
 #include <opencv2/core.hpp>
