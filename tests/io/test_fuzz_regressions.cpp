@@ -73,6 +73,14 @@ TEST(FuzzRegressions, StrayYamlDirectivesAndMarkersAreAnErrorNotAHang) {
   EXPECT_TRUE(std::holds_alternative<std::string>(read_plane_calibration(marker)));
 }
 
+TEST(FuzzRegressions, ControlBytesInACalibrationFileAreAnErrorNotACrash) {
+  // OpenCV's XML parser dereferenced null on a NUL inside an attribute value.
+  const std::string path =
+      written("nul.xml", std::string("<?xml version=\"1.0\"?>\n<opencv_storage>\n<M1 type_id=") +
+                             std::string(2, '\0') + "\"opencv-matrix\"></M1>\n</opencv_storage>\n");
+  EXPECT_TRUE(std::holds_alternative<std::string>(read_stereo_calibration(path)));
+}
+
 TEST(FuzzRegressions, HugeMotCoordinatesSurviveARoundTrip) {
   // format_mot cut this line at 256 characters, so the file it wrote could not be read back.
   const std::string text = "1,-1,1" + std::string(300, '2') + ",120,35,80,0.4,-1,-1,-1\n";

@@ -28,6 +28,16 @@ bool plain_yaml_layout(const std::string& text) {
   return true;
 }
 
+// Calibration files are plain ASCII text; OpenCV's parsers crash or loop on some control and
+// high bytes (a NUL inside an XML attribute dereferences null), so none is handed to them.
+bool plain_ascii_text(const std::string& text) {
+  for (const char c : text) {
+    const auto b = static_cast<unsigned char>(c);
+    if (b >= 0x7f || (b < 0x20 && b != '\n' && b != '\r' && b != '\t')) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 bool open_calibration_file(const std::string& path, cv::FileStorage& fs) {
@@ -38,7 +48,9 @@ bool open_calibration_file(const std::string& path, cv::FileStorage& fs) {
   in.read(text.data(), std::streamsize(text.size()));
   text.resize(std::size_t(in.gcount()));
   if (text.empty() || text.size() > kMaxCalibrationFileBytes) return false;
-  if (text.find("%YAML", 1) != std::string::npos || !plain_yaml_layout(text)) return false;
+  if (!plain_ascii_text(text) || text.find("%YAML", 1) != std::string::npos ||
+      !plain_yaml_layout(text))
+    return false;
   try {
     return fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
   } catch (const std::exception&) {
