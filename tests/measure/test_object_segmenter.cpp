@@ -117,6 +117,15 @@ cv::Size2d sorted_size(const SegmentedObject& o) {
   return {std::max(r.size.width, r.size.height), std::min(r.size.width, r.size.height)};
 }
 
+// The scene holds exactly one object, of long x short side within `tolerance_mm`.
+void expect_one_object_of_size(const std::vector<SegmentedObject>& objects, double long_mm,
+                               double short_mm, double tolerance_mm) {
+  ASSERT_EQ(objects.size(), 1u);
+  const cv::Size2d size = sorted_size(objects[0]);
+  EXPECT_NEAR(size.width, long_mm, tolerance_mm);
+  EXPECT_NEAR(size.height, short_mm, tolerance_mm);
+}
+
 TEST(ObjectSegmenter, WhiteCardOnWhitePaperIsFoundWholeByItsOutline) {
   TopDownScene scene;
   // Barely darker than the paper, with the thin shadow line its edge casts, and a chip.
@@ -124,10 +133,8 @@ TEST(ObjectSegmenter, WhiteCardOnWhitePaperIsFoundWholeByItsOutline) {
   scene.fill_rect({100, 140}, {85.6, 54}, 20, cv::Scalar(226, 228, 230));
   scene.fill_rect({85, 135}, {11, 9}, 20, cv::Scalar(60, 170, 210));
   const auto objects = scene.segment();
-  ASSERT_EQ(objects.size(), 1u);
-  const cv::Size2d size = sorted_size(objects[0]);
-  EXPECT_NEAR(size.width, 85.6, 0.6);  // the top face, inside the dark rim
-  EXPECT_NEAR(size.height, 54.0, 0.6);
+  // Its size is the top face, inside the dark rim.
+  expect_one_object_of_size(objects, 85.6, 54.0, 0.6);
 }
 
 TEST(ObjectSegmenter, MultiColouredCardIsOneObject) {
@@ -139,10 +146,7 @@ TEST(ObjectSegmenter, MultiColouredCardIsOneObject) {
   scene.fill_rect({110 + 10, 150 + 27 - 6}, {60, 12}, 0, cv::Scalar(236, 236, 236));
   scene.fill_rect({110 - 30, 152}, {20, 24}, 0, cv::Scalar(120, 150, 200));
   const auto objects = scene.segment();
-  ASSERT_EQ(objects.size(), 1u);
-  const cv::Size2d size = sorted_size(objects[0]);
-  EXPECT_NEAR(size.width, 85.6, 0.5);
-  EXPECT_NEAR(size.height, 54.0, 0.5);
+  expect_one_object_of_size(objects, 85.6, 54.0, 0.5);
 }
 
 TEST(ObjectSegmenter, PaleBandAcrossACardDoesNotSplitIt) {
@@ -151,10 +155,7 @@ TEST(ObjectSegmenter, PaleBandAcrossACardDoesNotSplitIt) {
   scene.fill_rect({110, 150}, {85.6, 54}, 0, cv::Scalar(40, 30, 120));
   scene.fill_rect({120, 150}, {12, 54}, 0, cv::Scalar(150, 215, 230));
   const auto objects = scene.segment();
-  ASSERT_EQ(objects.size(), 1u);
-  const cv::Size2d size = sorted_size(objects[0]);
-  EXPECT_NEAR(size.width, 85.6, 0.5);
-  EXPECT_NEAR(size.height, 54.0, 0.5);
+  expect_one_object_of_size(objects, 85.6, 54.0, 0.5);
 }
 
 TEST(ObjectSegmenter, TouchingObjectsOfDifferentColourAreSeparated) {
@@ -179,10 +180,7 @@ TEST(ObjectSegmenter, WasherIsOneObjectWithItsOuterOutline) {
   scene.fill_circle({80, 200}, 15, cv::Scalar(90, 90, 95));
   scene.fill_circle({80, 200}, 6, cv::Scalar(232, 234, 236));
   const auto objects = scene.segment();
-  ASSERT_EQ(objects.size(), 1u);
-  const cv::Size2d size = sorted_size(objects[0]);
-  EXPECT_NEAR(size.width, 30.0, 0.4);
-  EXPECT_NEAR(size.height, 30.0, 0.4);
+  expect_one_object_of_size(objects, 30.0, 30.0, 0.4);
 }
 
 TEST(ObjectSegmenter, CastShadowBelongsToNoObject) {
@@ -202,10 +200,8 @@ TEST(ObjectSegmenter, CastShadowBelongsToNoObject) {
   scene.fill_rect({100 + 31.5, 150}, {3, 40}, 0, cv::Scalar(90, 150, 100));
   scene.fill_rect({100, 150}, {60, 40}, 0, cv::Scalar(140, 225, 170));
   const auto objects = scene.segment();
-  ASSERT_EQ(objects.size(), 1u);
-  const cv::Size2d size = sorted_size(objects[0]);
-  EXPECT_NEAR(size.width, 63.0, 0.8);  // top face and the visible side
-  EXPECT_NEAR(size.height, 40.0, 0.8);
+  // Its size is the top face and the visible side.
+  expect_one_object_of_size(objects, 63.0, 40.0, 0.8);
 }
 
 TEST(ObjectSegmenter, ObjectAcrossTheSheetEdgeIsTheSameWhateverTheRngState) {
