@@ -32,6 +32,7 @@ struct PlaneCalibrateArgs {
   std::string out;
   std::string json;
   std::string annotate;
+  bool keep_background = false;
 };
 
 int run_plane_calibrate(const PlaneCalibrateArgs& a) {
@@ -45,6 +46,11 @@ int run_plane_calibrate(const PlaneCalibrateArgs& a) {
     std::cerr << me
               << "--board must look like 8x6 (inner corners, at least 2x2) and --square be a "
                  "positive size in mm.\n";
+    return kExitUsage;
+  }
+  if (a.keep_background && a.out.empty()) {
+    std::cerr << me
+              << "--keep-background names the photo inside the calibration file: give -o too.\n";
     return kExitUsage;
   }
   plane::BoardCalibrationOptions options;
@@ -71,12 +77,20 @@ int run_plane_calibrate(const PlaneCalibrateArgs& a) {
     return kExitInput;
   }
   const cv::Mat& bgr = std::get<cv::Mat>(loaded);
-  const plane::BoardCalibrationReport report = plane::calibrate_board(bgr, board, options);
+  plane::BoardCalibrationReport report = plane::calibrate_board(bgr, board, options);
   if (!report.calibration) {
     std::cerr << me << report.reason << ".\n";
     return report.reason.find("image size") != std::string::npos ? kExitInput : kExitNoReference;
   }
-  const plane::PlaneCalibration& c = *report.calibration;
+  plane::PlaneCalibration& c = *report.calibration;
+  if (a.keep_background) {
+    auto background = io::describe_background_file(a.image, bgr.size());
+    if (auto* e = std::get_if<std::string>(&background)) {
+      std::cerr << me << *e << ".\n";
+      return kExitInput;
+    }
+    c.background = std::get<plane::BackgroundReference>(background);
+  }
   std::printf("board %dx%d inner corners, %.2f mm squares, found by %s in %.0f ms\n",
               board.inner_cols, board.inner_rows, board.square_mm, c.finder.c_str(),
               report.seconds * 1000);
@@ -96,7 +110,8 @@ int run_plane_calibrate(const PlaneCalibrateArgs& a) {
       std::cerr << me << error << ".\n";
       return kExitOutput;
     }
-    std::printf("wrote %s\n", a.out.c_str());
+    std::printf("wrote %s%s\n", a.out.c_str(),
+                c.background ? " (with this photo as the empty cell's background)" : "");
   }
   if (!a.json.empty()) {
     std::ofstream f(a.json);
@@ -144,6 +159,9 @@ RunFn setup_plane_calibrate(CLI::App& sub) {
   sub.add_option("-o,--out", args->out, "Write the calibration here (YAML, or XML by extension)");
   sub.add_option("--json", args->json, "Write the calibration summary as JSON");
   sub.add_option("--annotate", args->annotate, "Write the photo with corners and axes drawn");
+  sub.add_flag("--keep-background", args->keep_background,
+               "The photo shows the empty cell: name it in the calibration (-o) so that "
+               "`locate --plane` compares later photos with it");
   return [args] { return run_plane_calibrate(*args); };
 }
 

@@ -1,6 +1,7 @@
 #include "camruler/io/plane_calibration_io.h"
 
 #include "camruler/io/calibration_file.h"
+#include "camruler/io/file_hash.h"
 #include "camruler/io/file_storage_matrix.h"
 
 #include <opencv2/core.hpp>
@@ -36,7 +37,74 @@ plane::OriginCorner corner_from(const std::string& name) {
   return plane::OriginCorner::kTopLeft;
 }
 
+namespace fs_path = std::filesystem;
+
+// The background photo's path as stored: relative to the calibration file's folder, so that the
+// folder can be moved or shared as a whole; absolute where no relative path exists.
+std::string path_relative_to_file(const std::string& target, const std::string& file) {
+  std::error_code ec;
+  const fs_path::path folder = fs_path::absolute(fs_path::path(file), ec).parent_path();
+  const fs_path::path absolute_target = fs_path::absolute(fs_path::path(target), ec);
+  if (ec) return target;
+  const fs_path::path relative =
+      absolute_target.lexically_normal().lexically_relative(folder.lexically_normal());
+  return relative.empty() ? absolute_target.lexically_normal().string() : relative.string();
+}
+
+std::string path_resolved_from_file(const std::string& stored, const std::string& file) {
+  const fs_path::path p(stored);
+  if (p.is_absolute()) return p.lexically_normal().string();
+  return (fs_path::path(file).parent_path() / p).lexically_normal().string();
+}
+
+void write_background(cv::FileStorage& fs, const plane::BackgroundReference& b,
+                      const std::string& file) {
+  fs << "background_image" << path_relative_to_file(b.path, file);
+  fs << "background_width" << b.image_size.width << "background_height" << b.image_size.height;
+  fs << "background_hash" << b.content_hash;
+}
+
+// nullopt without the keys; a sentence in `error` when they are there but incomplete.
+std::optional<plane::BackgroundReference> read_background(const cv::FileStorage& fs,
+                                                          const std::string& file,
+                                                          std::string& error) {
+  if (fs["background_image"].empty()) return std::nullopt;
+  std::string stored;
+  plane::BackgroundReference b;
+  fs["background_image"] >> stored;
+  fs["background_width"] >> b.image_size.width;
+  fs["background_height"] >> b.image_size.height;
+  fs["background_hash"] >> b.content_hash;
+  if (stored.empty() || b.content_hash.empty() || b.image_size.width <= 0 ||
+      b.image_size.height <= 0 || b.image_size.width > kMaxImageSide ||
+      b.image_size.height > kMaxImageSide) {
+    error = file + " names a background photo without its size or hash";
+    return std::nullopt;
+  }
+  b.path = path_resolved_from_file(stored, file);
+  return b;
+}
+
 }  // namespace
+
+std::variant<plane::BackgroundReference, std::string> describe_background_file(
+    const std::string& path, cv::Size image_size) {
+  const std::optional<std::string> hash = file_content_hash(path);
+  if (!hash) return "cannot read the background photo " + path;
+  return plane::BackgroundReference{path, image_size, *hash};
+}
+
+std::string verify_background_file(const plane::BackgroundReference& b) {
+  if (!std::filesystem::exists(b.path))
+    return "the background photo " + b.path + " kept with the calibration no longer exists";
+  const std::optional<std::string> hash = file_content_hash(b.path);
+  if (!hash) return "cannot read the background photo " + b.path;
+  if (*hash != b.content_hash)
+    return "the background photo " + b.path +
+           " has changed since the calibration was made (calibrate again with "
+           "--keep-background, or give --background)";
+  return "";
+}
 
 std::string write_plane_calibration(const std::string& path, const plane::PlaneCalibration& c) {
   try {
@@ -68,6 +136,7 @@ std::string write_plane_calibration(const std::string& path, const plane::PlaneC
       fs << "pose_from_given_intrinsics" << int(c.pose->from_given_intrinsics);
       fs << "tilt_deg" << c.pose->tilt_deg;
     }
+    if (c.background) write_background(fs, *c.background, path);
     fs.release();
   } catch (const cv::Exception& e) {
     return "cannot write " + path + ": " + e.what();
@@ -142,6 +211,9 @@ std::variant<plane::PlaneCalibration, std::string> read_plane_calibration(const 
       fs["tilt_deg"] >> pose.tilt_deg;
       c.pose = pose;
     }
+    std::string background_error;
+    c.background = read_background(fs, path, background_error);
+    if (!background_error.empty()) return background_error;
     return c;
   } catch (const std::exception& e) {  // cv::Exception, or the standard library's
     return path + " could not be parsed: " + e.what();

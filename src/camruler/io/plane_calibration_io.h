@@ -4,7 +4,9 @@
 // x_clockwise, finder, plane_from_image (3x3), mm_per_px, origin_in_image, board_width_mm,
 // board_height_mm, corners_along_x, corners_along_y, corners_in_image (N x 2), rms_mm, up_sign,
 // and when the pose is known: camera_matrix, distortion_coefficients, rotation_cam_from_plane,
-// translation_cam_from_plane, pose_from_given_intrinsics, tilt_deg.
+// translation_cam_from_plane, pose_from_given_intrinsics, tilt_deg; and when the empty cell's
+// photo is kept (PlaneCalibration::background): background_image (its path relative to the
+// calibration file's folder), background_width, background_height, background_hash.
 //
 // Camera intrinsics are read from `camruler calibrate`'s files (OpenCV calibration sample keys
 // camera_matrix, distortion_coefficients, image_width, image_height), or M1/D1 of a stereo file.
@@ -21,6 +23,14 @@ namespace camruler::io {
 std::string write_plane_calibration(const std::string& path,
                                     const plane::PlaneCalibration& calibration);
 std::variant<plane::PlaneCalibration, std::string> read_plane_calibration(const std::string& path);
+
+// The reference to the photo at `path` for PlaneCalibration::background: the path as given, the
+// image's size as loaded (the caller has decoded it) and the hash of its bytes; or a sentence.
+std::variant<plane::BackgroundReference, std::string> describe_background_file(
+    const std::string& path, cv::Size image_size);
+// "" when the file named by `background` exists and has the same bytes as when it was kept; else
+// a sentence saying what changed. The image's size is the caller's to check once decoded.
+std::string verify_background_file(const plane::BackgroundReference& background);
 
 std::variant<plane::CameraIntrinsics, std::string> read_camera_intrinsics(const std::string& path);
 

@@ -64,6 +64,18 @@ struct CameraPose {
   double tilt_deg = 0;  // camera axis from the plane's normal
 };
 
+// The photo of the empty cell kept beside a calibration (`plane calibrate --keep-background`), so
+// that later photos can be compared with it and objects found anywhere on the plane, not only on
+// the board. The file is named, not copied: its size and a hash of its bytes tell the photo that
+// was calibrated from a file since replaced or edited (io::verify_background_file checks them).
+struct BackgroundReference {
+  // Usable from the current directory: the calibration file stores it relative to its own folder
+  // and the reader resolves it against that folder.
+  std::string path;
+  cv::Size image_size;       // pixels, as loaded (EXIF orientation applied)
+  std::string content_hash;  // of the file's bytes, io::file_content_hash's format
+};
+
 struct PlaneCalibration {
   cv::Size image_size;
   BoardSpec board;
@@ -80,6 +92,7 @@ struct PlaneCalibration {
   double rms_mm = 0;  // homography fit residual on the plane
   std::optional<CameraPose> pose;
   int up_sign = -1;  // plane z sign pointing towards the camera (+1 or -1)
+  std::optional<BackgroundReference> background;  // the empty cell's photo, when kept
 };
 
 struct BoardCalibrationOptions {
