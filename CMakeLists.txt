@@ -23,7 +23,7 @@ find_package(Threads REQUIRED)
 include(cmake/CamrulerModule.cmake)
 
 # Library layers, dependencies pointing downward only (docs/ARCHITECTURE.md).
-foreach(module core synth detect track measure stereo plane eval io server)
+foreach(module core media solid synth detect track measure stereo plane eval io server)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/camruler/${module}/CMakeLists.txt)
     add_subdirectory(src/camruler/${module})
   endif()

@@ -1,1 +1,1 @@
-camruler_module(measure DEPS camruler::core)
+camruler_module(measure DEPS camruler::core camruler::solid)

@@ -1,11 +1,11 @@
-#include "camruler/plane/face_segmentation.h"
+#include "camruler/solid/face_segmentation.h"
 
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
 
-namespace camruler::plane {
+namespace camruler::solid {
 
 void split_edges(const cv::Mat& top, const cv::Mat& side, const cv::Point& offset,
                  std::vector<cv::Point2d>& upper, std::vector<cv::Point2d>& lower) {
@@ -202,4 +202,4 @@ FaceSegmentation segment_faces(const cv::Mat& bgr_roi, const cv::Mat& mask, cons
   return out;
 }
 
-}  // namespace camruler::plane
+}  // namespace camruler::solid
