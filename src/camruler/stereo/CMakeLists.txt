@@ -1,1 +1,3 @@
-camruler_module(stereo DEPS camruler::core camruler::synth camruler::detect opencv_calib3d opencv_imgproc opencv_videoio)
+# stereo: rig calibration, NCC matching, distance models and the StereoPipeline, which tracks the
+# left objects between frames (camruler::track).
+camruler_module(stereo DEPS camruler::core camruler::synth camruler::detect camruler::track opencv_calib3d opencv_imgproc)

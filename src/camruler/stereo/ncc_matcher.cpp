@@ -21,6 +21,12 @@ const char* match_method_name(MatchMethod method) {
   return "?";
 }
 
+std::optional<MatchMethod> parse_match_method(const std::string& name) {
+  for (MatchMethod m : {MatchMethod::kWholeBox, MatchMethod::kPatches})
+    if (name == match_method_name(m)) return m;
+  return std::nullopt;
+}
+
 namespace {
 
 double stddev_of(const cv::Mat& m) {

@@ -17,13 +17,15 @@
 #include <opencv2/core.hpp>
 
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace camruler::stereo {
 
 enum class MatchMethod { kWholeBox, kPatches };
-const char* match_method_name(MatchMethod method);
+const char* match_method_name(MatchMethod method);  // "box" or "patches"
+std::optional<MatchMethod> parse_match_method(const std::string& name);
 
 struct MatchOptions {
   double min_score = 0.5;  // gate on the correlation coefficient

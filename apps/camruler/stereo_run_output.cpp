@@ -1,0 +1,101 @@
+#include "stereo_run_output.h"
+
+#include "stereo_common.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+
+namespace camruler::app {
+
+namespace {
+
+double rounded(double value, double scale) {
+  return std::round(value * scale) / scale;
+}
+
+nlohmann::json box_json(const cv::Rect2d& b) {
+  return {rounded(b.x, 100), rounded(b.y, 100), rounded(b.width, 100), rounded(b.height, 100)};
+}
+
+nlohmann::json object_json(const stereo::StereoObject& obj) {
+  nlohmann::json j;
+  j["id"] = obj.id;
+  j["class"] = obj.detection.class_name.empty() ? std::to_string(obj.detection.class_id)
+                                                : obj.detection.class_name;
+  j["score"] = rounded(double(obj.detection.score), 1000);
+  j["box_left"] = box_json(obj.detection.box_in_image);
+  const stereo::StereoMatch& m = obj.match;
+  j["matched"] = m.matched;
+  j["match_score"] = rounded(m.score, 1000);
+  if (!m.matched) {
+    j["reason"] = m.reason;
+    return j;
+  }
+  j["matched_by"] = m.matched_by;
+  j["box_right"] = box_json(m.box_in_right);
+  j["disparity_px"] = rounded(m.disparity_px, 1000);
+  j["disparity_paper_px"] = m.disparity_paper_px;
+  if (!obj.estimate) {
+    j["reason"] = "the model has no distance for this disparity";
+    return j;
+  }
+  j["distance_mm"] = rounded(obj.estimate->distance_mm, 10);
+  j["width_mm"] = rounded(obj.estimate->width_mm, 10);
+  j["height_mm"] = rounded(obj.estimate->height_mm, 10);
+  if (obj.smoothed) {
+    j["distance_smoothed_mm"] = rounded(obj.smoothed->distance_mm, 10);
+    j["width_smoothed_mm"] = rounded(obj.smoothed->width_mm, 10);
+    j["height_smoothed_mm"] = rounded(obj.smoothed->height_mm, 10);
+  }
+  return j;
+}
+
+std::string label(const stereo::StereoObject& obj) {
+  std::string text = "#" + std::to_string(obj.id);
+  if (!obj.match.matched) return text + " unmatched";
+  if (const auto& e = obj.estimate)
+    text += " " + fixed(e->distance_mm / 10, 0) + "cm " + fixed(e->width_mm / 10, 0) + "x" +
+            fixed(e->height_mm / 10, 0);
+  return text;
+}
+
+}  // namespace
+
+nlohmann::json stereo_frame_json(const stereo::StereoFrame& frame) {
+  nlohmann::json line;
+  line["frame"] = frame.frame;
+  line["objects"] = nlohmann::json::array();
+  for (const stereo::StereoObject& obj : frame.objects) line["objects"].push_back(object_json(obj));
+  return line;
+}
+
+nlohmann::json stereo_summary_json(long frames, double wall_ms, long objects_matched,
+                                   long objects_unmatched, const stereo::StereoStageTimes& total,
+                                   double capture_ms) {
+  nlohmann::json summary;
+  summary["frames"] = frames;
+  summary["fps"] = frames > 0 ? rounded(frames / (wall_ms / 1000), 10) : 0;
+  summary["objects_matched"] = objects_matched;
+  summary["objects_unmatched"] = objects_unmatched;
+  const std::pair<const char*, double> stages[] = {
+      {"capture", capture_ms},   {"rectify", total.rectify_ms}, {"detect", total.detect_ms},
+      {"track", total.track_ms}, {"match", total.match_ms},     {"model", total.model_ms}};
+  for (const auto& [stage, ms] : stages)
+    summary["latency_ms"][stage] = frames ? rounded(ms / double(frames), 100) : 0;
+  return nlohmann::json{{"summary", summary}};
+}
+
+cv::Mat annotated_left(const stereo::StereoFrame& frame) {
+  cv::Mat canvas = frame.left.clone();
+  for (const stereo::StereoObject& obj : frame.objects) {
+    const cv::Scalar color = obj.match.matched ? cv::Scalar(0, 200, 0) : cv::Scalar(0, 0, 230);
+    const cv::Rect2d& box = obj.detection.box_in_image;
+    cv::rectangle(canvas, box, color, 2);
+    const cv::Point at(int(box.x), std::max(12, int(box.y) - 4));
+    cv::putText(canvas, label(obj), at, cv::FONT_HERSHEY_SIMPLEX, 0.5, color, 1, cv::LINE_AA);
+  }
+  return canvas;
+}
+
+}  // namespace camruler::app

@@ -1,0 +1,24 @@
+// What `camruler stereo run` writes: one JSON line per frame (schema in docs/STEREO.md), the
+// summary line, and the annotated left frame of the video.
+#pragma once
+
+#include "camruler/stereo/stereo_pipeline.h"
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+namespace camruler::app {
+
+// {"frame":N,"objects":[...]}: every object, with its estimate or "matched":false and a reason.
+nlohmann::json stereo_frame_json(const stereo::StereoFrame& frame);
+
+// The summary of a run: frames, frames per second over wall_ms, matched and unmatched objects,
+// and the mean latency per frame of each stage (capture_ms: reading the frames).
+nlohmann::json stereo_summary_json(long frames, double wall_ms, long objects_matched,
+                                   long objects_unmatched, const stereo::StereoStageTimes& total,
+                                   double capture_ms);
+
+// frame.left with every box (green matched, red not) and "#id 123cm 45x67" or "#id unmatched".
+cv::Mat annotated_left(const stereo::StereoFrame& frame);
+
+}  // namespace camruler::app
