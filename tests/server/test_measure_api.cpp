@@ -222,6 +222,7 @@ TEST_F(MeasureApiTest, BadFieldsAreNamedIn400s) {
     const json body = json::parse(res->body);
     EXPECT_EQ(body["error"]["code"], "bad_field") << field;
     EXPECT_NE(body["error"]["message"].get<std::string>().find(field), std::string::npos) << field;
+    EXPECT_EQ(body["error"]["field"], field);  // the web page names its own control for it
   }
   auto model = post(jpeg, {{"detector", "model"}});
   ASSERT_TRUE(model);

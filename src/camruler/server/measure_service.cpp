@@ -24,8 +24,12 @@ std::optional<double> parse_number(const std::string& text) {
   return value;
 }
 
+// error.field names the refused field, so that a client (the web page) can point at its own
+// control for it instead of repeating the message.
 ApiReply bad_field(const std::string& field, const std::string& why) {
-  return api_error(400, "bad_field", "The field '" + field + "' " + why);
+  ApiReply reply = api_error(400, "bad_field", "The field '" + field + "' " + why);
+  reply.body["error"]["field"] = field;
+  return reply;
 }
 
 }  // namespace
@@ -103,10 +107,13 @@ std::variant<MeasureRequest, ApiReply> parse_measure_fields(
         return bad_field(key, "must be 0 or 1.");
       request.full_resolution = value == "1" || value == "true";
     } else {
-      return api_error(400, "bad_field",
-                       "Unknown field '" + key +
-                           "'; accepted: image, reference, units, method, detector, "
-                           "object_height_mm, min_confidence, boxes, corners, full_resolution.");
+      ApiReply reply = api_error(400, "bad_field",
+                                 "Unknown field '" + key +
+                                     "'; accepted: image, reference, units, method, detector, "
+                                     "object_height_mm, min_confidence, boxes, corners, "
+                                     "full_resolution.");
+      reply.body["error"]["field"] = key;
+      return reply;
     }
   }
   if (detector_choice == "model" && !have_detector)

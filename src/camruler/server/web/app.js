@@ -27,7 +27,9 @@
     downloadCsv: $('download-csv'), downloadJson: $('download-json'),
     downloadImage: $('download-image'), downloadSvg: $('download-svg'),
     boxButton: $('box-button'), measureAnyway: $('measure-anyway-button'),
+    fullResolution: $('full-resolution'),
   };
+  const words = window.camrulerPageWords;
 
   const state = {
     health: null,
@@ -36,7 +38,8 @@
     report: null,        // last JSON from the server (also on a no-sheet failure)
     removed: new Set(),  // object ids the user removed from the results
     selected: null,      // selected object id
-    ruler: { active: false, points: [] },  // points in image px
+    // Points in image px; `drag` is the press in progress (a drag gives both points at once).
+    ruler: { active: false, points: [], drag: null },
     requestSerial: 0,
     // Corrections the user makes to the next measurement (photo px), reset for a new photo:
     corners: null,       // the doubtful sheet's corners, draggable; sent with "Measure with this outline"
@@ -94,6 +97,8 @@
     ui.message.hidden = false;
   }
   function clearMessage() { ui.message.hidden = true; ui.messageText.textContent = ''; ui.messageHint.textContent = ''; }
+  // Only a detector names what an object is; a segmented or boxed outline has no class.
+  function objectClass(o) { return o.source === 'detector' && o.label ? o.label : ''; }
   function objectFlags(o) {
     const flags = [];
     if (o.has_height) flags.push(o.height_corrected ? 'height-corrected' : 'has height: footprint too large');
@@ -119,35 +124,64 @@
   }
 
   // ---------- choosing a photo ----------
-  function chooseFile(file) {
-    if (!file) return;
-    clearMessage();
+  // Why a file cannot be measured, found before sending it; null when it may be a photo.
+  function refuseFile(file) {
+    const name = `“${file.name}”`;
+    if (file.size === 0) return { text: `${name} is empty.`, hint: 'Choose a photo (JPEG, PNG or WebP).' };
     if (file.type && !file.type.startsWith('image/')) {
-      showMessage(`“${file.name}” is not an image.`, 'Choose a JPEG or PNG photo.');
-      return;
+      return { text: `${name} is not a photo.`, hint: 'Choose a JPEG, PNG or WebP photo.' };
     }
     if (file.size > maxUploadBytes()) {
       const mb = Math.round(maxUploadBytes() / (1024 * 1024));
-      showMessage(`The photo is ${(file.size / 1048576).toFixed(1)} MB, over the limit of ${mb} MB.`,
-                  'Send a smaller photo (most phones have a lower-resolution setting).');
-      return;
+      return { text: `The photo is ${(file.size / 1048576).toFixed(1)} MB, over the limit of ${mb} MB.`,
+               hint: 'Choose a smaller photo (most phones have a lower-resolution setting).' };
     }
-    state.file = file;
+    return null;
+  }
+
+  // Forgets the previous photo and everything measured on it, so that nothing of it stays on
+  // screen whatever happens to the new file.
+  function forgetPhoto() {
+    state.file = null;
     state.report = null;
     state.removed.clear();
     state.selected = null;
     state.ruler.points = [];
+    state.ruler.drag = null;
     state.corners = null;
     state.sendCorners = false;
     state.boxes = [];
     state.discAt = null;
     if (state.photoUrl) URL.revokeObjectURL(state.photoUrl);
-    state.photoUrl = URL.createObjectURL(file);
-    ui.photo.src = state.photoUrl;
-    ui.photo.hidden = false;
-    ui.placeholder.hidden = true;
-    ui.viewer.classList.remove('empty');
+    state.photoUrl = null;
+    ui.photo.removeAttribute('src');
+    showPhoto(false);
+    ui.measureButton.disabled = true;
+    hideTooltip();
+  }
+  function showPhoto(shown, placeholder = 'Your photo appears here with the sheet and every object outlined.') {
+    ui.photo.hidden = !shown;
+    ui.placeholder.hidden = shown;
+    ui.placeholder.textContent = placeholder;
+    ui.viewer.classList.toggle('empty', !shown);
+  }
+
+  function chooseFile(file) {
+    if (!file) return;
+    clearMessage();
+    forgetPhoto();
     ui.fileName.textContent = file.name;
+    const refusal = refuseFile(file);
+    if (refusal) {
+      setStatus('error', 'Not measured.');
+      showMessage(refusal.text, refusal.hint);
+      render();
+      return;
+    }
+    state.file = file;
+    state.photoUrl = URL.createObjectURL(file);
+    // Shown once it has loaded: a file that is no picture never shows a broken-image icon.
+    ui.photo.src = state.photoUrl;
     ui.measureButton.disabled = false;
     render();
     measure();
@@ -166,11 +200,15 @@
   }
 
   // ---------- measuring ----------
-  async function measure() {
+  // `keepRemoved`: the same measurement in other units, so the objects the user removed stay
+  // removed (the ruler's points, in photo pixels, are kept for every measurement of one photo).
+  async function measure({ keepRemoved = false } = {}) {
     if (!state.file) return;
     const reference = referenceValue();
     if (!reference) {
-      showMessage('Enter the reference size in millimetres.', 'Sizes must be positive numbers.');
+      showMessage(ui.reference.value === 'disc' ? 'Enter the coin’s diameter in millimetres.'
+                                                : 'Enter the reference size in millimetres.',
+                  'Sizes must be positive numbers.');
       return;
     }
     clearMessage();
@@ -181,6 +219,7 @@
     form.append('units', ui.units.value);
     form.append('method', ui.method.value);
     if (ui.objectHeight.value) form.append('object_height_mm', ui.objectHeight.value);
+    if (ui.fullResolution.checked) form.append('full_resolution', '1');
     if (state.health && state.health.model) form.append('detector', ui.detector.value);
     if (state.sendCorners && state.corners) {
       form.append('corners', state.corners.map((p) => `${p[0].toFixed(1)},${p[1].toFixed(1)}`).join(';'));
@@ -198,17 +237,18 @@
       if (serial !== state.requestSerial) return;
       ui.measureButton.disabled = false;
       setStatus('error', 'Could not reach the server.');
-      showMessage('The camruler server did not answer.', 'Check that `camruler serve` is still running, then try again.');
+      showMessage('The camruler server did not answer.', 'Check that camruler serve is still running on the computer, then press Measure.');
       return;
     }
     if (serial !== state.requestSerial) return;  // a newer request replaced this one
     ui.measureButton.disabled = false;
     const error = body && body.error;
     if (res.ok && body && !error) {
+      const ids = new Set(body.objects.map((o) => o.id));
+      const removed = keepRemoved ? [...state.removed].filter((id) => ids.has(id)) : [];
       state.report = body;
-      state.removed.clear();
-      state.selected = null;
-      state.ruler.points = [];
+      state.removed = new Set(removed);
+      if (!ids.has(state.selected) || state.removed.has(state.selected)) state.selected = null;
       ui.measureAnyway.hidden = true;
       const n = body.objects.length;
       setStatus('done', n === 0 ? 'Sheet found, but no objects on it.'
@@ -218,39 +258,30 @@
       // A failed measurement still carries the photo's size and, when there was one, the
       // rejected sheet candidate: shown dashed so that the user sees what was found.
       state.report = body && body.schema ? body : null;
+      state.selected = null;
       setStatus('error', 'No measurement.');
       showFailure(error, res.status);
     }
     render();
   }
 
-  // The page's own words for a failed measurement, naming its controls.
+  // Upload errors: the server could not read the file as a photo, so none is shown.
+  const UNREADABLE_FILE_CODES = new Set(['empty_upload', 'unsupported_media_type', 'truncated_image', 'missing_image']);
+
+  // A failed measurement in the page's own words, naming its controls (page_words.js).
   function showFailure(error, status) {
     const code = error && error.code;
     const ref = (state.report && state.report.reference) || {};
-    const candidate = ref.corners_px && Number(ref.confidence) > 0.05;
+    const coin = ui.reference.value === 'disc';
+    const candidate = !coin && !!ref.corners_px && Number(ref.confidence) > 0.05;
     state.corners = candidate && code === 'low_confidence' ? ref.corners_px.map((p) => [p[0], p[1]]) : null;
-    if (code === 'no_reference' || (code === 'low_confidence' && !candidate)) {
-      showMessage('No sheet found in the photo.', (error && error.hint) || '');
-    } else if (code === 'low_confidence') {
-      showMessage(`The dashed outline may not be the sheet (confidence ${Number(ref.confidence).toFixed(2)}).`,
-                  'If it fits the sheet, press “Measure with this outline”; drag its corners onto the sheet\'s corners first if needed.');
-    } else if (code === 'ambiguous_reference') {
-      showMessage('Several coins were found.', 'Click the coin that is the reference on the photo.');
-    } else {
-      showMessage((error && error.message) || `The server answered HTTP ${status}.`,
-                  (error && error.hint) || hintForStatus(status));
-    }
+    const message = words.failure(error, {
+      coin, candidate, confidence: ref.confidence, clickedCoin: !!state.discAt, status,
+      fileName: state.file && state.file.name, maxMb: Math.round(maxUploadBytes() / 1048576),
+    });
+    if (UNREADABLE_FILE_CODES.has(code)) forgetPhoto();
+    showMessage(message.text, message.hint);
     ui.measureAnyway.hidden = !state.corners;
-  }
-
-  function hintForStatus(status) {
-    switch (status) {
-      case 413: return 'The photo is too large: send a smaller one.';
-      case 415: return 'Only photos (JPEG, PNG, TIFF, BMP, WebP) can be measured.';
-      case 503: return 'The server is busy with other photos: try again in a few seconds.';
-      default: return '';
-    }
   }
 
   // ---------- drawing ----------
@@ -284,11 +315,15 @@
 
   function renderOverlay() {
     const svg = ui.overlay;
+    // Rebuilding the drawing must not lose the keyboard's place on an outline.
+    const focused = document.activeElement && document.activeElement.closest &&
+                    document.activeElement.closest('#overlay .object-outline');
+    const focusedId = focused ? focused.dataset.id : null;
     svg.replaceChildren();
     const [w, h] = imageSize();
     svg.setAttribute('viewBox', `0 0 ${w} ${h}`);
     svg.setAttribute('preserveAspectRatio', 'none');
-    if (!state.report) return;
+    if (!state.report || ui.photo.hidden) return;
     const scale = pxPerScreenPx();
     const ref = state.report.reference || {};
     if (ref.corners_px) {
@@ -296,38 +331,118 @@
         id: 'sheet-outline',
         class: 'sheet-outline' + (state.report.error ? ' rejected' : ''),
         points: pointsAttr(ref.corners_px),
+        'aria-hidden': 'true',
       }));
     }
     if (state.report.error && state.corners) drawCornerHandles(svg, scale);
     if (state.report.error && state.report.error.code === 'ambiguous_reference') drawDiscChoices(svg);
-    const labels = svgEl('g', { class: 'labels' });
-    for (const o of keptObjects()) {
-      const poly = svgEl('polygon', {
-        class: 'object-outline' + (o.id === state.selected ? ' selected' : ''),
-        points: pointsAttr(o.contour_px),
-        'data-id': o.id,
-      });
-      poly.addEventListener('pointerenter', (e) => showTooltip(o, e));
-      poly.addEventListener('pointermove', (e) => moveTooltip(e));
-      poly.addEventListener('pointerleave', hideTooltip);
-      poly.addEventListener('click', (e) => {
-        if (state.ruler.active) return;  // the click is a ruler point
-        e.stopPropagation();
+    const objects = keptObjects();
+    for (const o of objects) svg.appendChild(objectOutline(o));
+    svg.appendChild(objectLabels(objects, scale, [w, h]));
+    svg.appendChild(svgEl('g', { id: 'ruler-layer' }));
+    if (focusedId !== null) {
+      const again = svg.querySelector(`.object-outline[data-id="${focusedId}"]`);
+      if (again) again.focus({ preventScroll: true });
+    }
+  }
+
+  // An object's outline: hover or tap shows its figures; Tab reaches it, Enter or Space selects it.
+  function objectOutline(o) {
+    const u = units();
+    const poly = svgEl('polygon', {
+      class: 'object-outline' + (o.id === state.selected ? ' selected' : ''),
+      points: pointsAttr(o.contour_px),
+      'data-id': o.id,
+      tabindex: 0,
+      role: 'button',
+      'aria-pressed': String(o.id === state.selected),
+      'aria-label': `Object ${o.id}: ${fmt(o.length, u)} × ${fmt(o.width, u)} ${u}`,
+    });
+    poly.addEventListener('pointerenter', (e) => showTooltip(o, e));
+    poly.addEventListener('pointermove', (e) => moveTooltip(e));
+    poly.addEventListener('pointerleave', hideTooltip);
+    poly.addEventListener('focus', () => {
+      const r = poly.getBoundingClientRect();
+      showTooltip(o, { clientX: r.right, clientY: r.top });
+    });
+    poly.addEventListener('blur', hideTooltip);
+    poly.addEventListener('keydown', (e) => {
+      if (e.key === 'Enter' || e.key === ' ') {
+        e.preventDefault();
         select(o.id === state.selected ? null : o.id);
-      });
-      svg.appendChild(poly);
-      const size = 13 * scale;
+      } else if (e.key === 'Escape' && state.selected !== null) {
+        select(null);
+      }
+    });
+    poly.addEventListener('click', (e) => {
+      if (state.ruler.active || state.box.active) return;  // the press is a ruler point or a box
+      e.stopPropagation();
+      select(o.id === state.selected ? null : o.id);
+    });
+    return poly;
+  }
+
+  // Labels "#id" over "length × width": each at its object when there is room, otherwise beside
+  // it (above, below, left, right, with a leader line), never over another label and never past
+  // the photo's edge. Sizes are in image px, so a label keeps 13 screen px on any screen.
+  const measureCanvas = document.createElement('canvas').getContext('2d');
+  function labelBox(lines, size) {
+    measureCanvas.font = `700 ${size}px system-ui, sans-serif`;
+    const width = Math.max(...lines.map((t) => measureCanvas.measureText(t).width)) + 0.6 * size;
+    return [width, 2.5 * size];
+  }
+  function overlapArea(a, b) {
+    const x = Math.min(a.x + a.w, b.x + b.w) - Math.max(a.x, b.x);
+    const y = Math.min(a.y + a.h, b.y + b.h) - Math.max(a.y, b.y);
+    return x > 0 && y > 0 ? x * y : 0;
+  }
+  function placeLabel(o, size, [w, h], placed) {
+    const [lw, lh] = size;
+    const [bx, by, bw, bh] = o.bbox_px || [o.center_px[0], o.center_px[1], 0, 0];
+    const [cx, cy] = o.center_px;
+    const gap = 0.15 * lh;
+    const clamp = (x, y) => ({ x: Math.min(Math.max(x, 0), Math.max(0, w - lw)),
+                               y: Math.min(Math.max(y, 0), Math.max(0, h - lh)), w: lw, h: lh });
+    const candidates = [
+      clamp(cx - lw / 2, cy - lh / 2),
+      clamp(cx - lw / 2, by - lh - gap), clamp(cx - lw / 2, by + bh + gap),
+      clamp(bx + bw + gap, cy - lh / 2), clamp(bx - lw - gap, cy - lh / 2),
+      clamp(bx + bw + gap, by - lh - gap), clamp(bx - lw - gap, by - lh - gap),
+      clamp(bx + bw + gap, by + bh + gap), clamp(bx - lw - gap, by + bh + gap),
+    ];
+    // Further out in steps of one label height, above and below, when the close places are taken.
+    for (let k = 1; k <= 6; k++) {
+      candidates.push(clamp(cx - lw / 2, by - lh - gap - k * lh), clamp(cx - lw / 2, by + bh + gap + k * lh));
+    }
+    let best = candidates[0], bestOverlap = Infinity;
+    for (const c of candidates) {
+      const overlap = placed.reduce((sum, p) => sum + overlapArea(c, p), 0);
+      if (overlap < bestOverlap) { best = c; bestOverlap = overlap; }
+      if (overlap === 0) break;
+    }
+    return best;
+  }
+  function objectLabels(objects, scale, imageWh) {
+    const labels = svgEl('g', { class: 'labels', 'aria-hidden': 'true' });
+    const u = units(), size = 13 * scale, placed = [];
+    for (const o of objects) {
+      const lines = [`#${o.id}`, `${fmt(o.length)} × ${fmt(o.width)} ${u}`];
+      const at = placeLabel(o, labelBox(lines, size), imageWh, placed);
+      placed.push(at);
+      const x = at.x + at.w / 2, y = at.y + at.h / 2;
+      if (Math.hypot(x - o.center_px[0], y - o.center_px[1]) > at.h) {
+        labels.appendChild(svgEl('line', { class: 'label-leader', x1: o.center_px[0], y1: o.center_px[1],
+                                          x2: x, y2: o.center_px[1] < y ? at.y : at.y + at.h }));
+      }
       const text = svgEl('text', {
-        class: 'object-label', x: o.center_px[0], y: o.center_px[1], 'text-anchor': 'middle',
+        class: 'object-label', x, y, 'text-anchor': 'middle', 'data-id': o.id,
         'dominant-baseline': 'middle', 'font-size': size, 'stroke-width': size * 0.25,
       });
-      text.appendChild(svgEl('tspan', { x: o.center_px[0], dy: -0.6 * size }, `#${o.id}`));
-      text.appendChild(svgEl('tspan', { x: o.center_px[0], dy: 1.2 * size },
-                             `${fmt(o.length)} × ${fmt(o.width)} ${units()}`));
+      text.appendChild(svgEl('tspan', { x, y: y - 0.6 * size }, lines[0]));
+      text.appendChild(svgEl('tspan', { x, y: y + 0.6 * size }, lines[1]));
       labels.appendChild(text);
     }
-    svg.appendChild(labels);
-    svg.appendChild(svgEl('g', { id: 'ruler-layer' }));
+    return labels;
   }
 
   // The doubtful sheet's corners, to drag onto the sheet's real corners.
@@ -377,8 +492,8 @@
       ['Diagonal', fmtLen(o.diagonal, u)], ['Area', fmtArea(o.area, u)],
       ['Max Feret', fmtLen(o.max_feret, u)], ['Uncertainty', `± ${fmtLen(o.uncertainty, u)}`],
       ['On sheet at', `(${fmt(o.center_sheet[0], u)}, ${fmt(o.center_sheet[1], u)}) ${u}`],
-      ['Label', `${o.label} (score ${Number(o.score).toFixed(2)})`],
     ];
+    if (objectClass(o)) rows.push(['Class', `${objectClass(o)} (score ${Number(o.score).toFixed(2)})`]);
     const flags = objectFlags(o);
     if (flags.length) rows.push(['Notes', flags.join('; ')]);
     const dl = el('dl');
@@ -409,17 +524,21 @@
     const objects = keptObjects();
     ui.table.hidden = !(state.report && !state.report.error && state.report.objects.length);
     const u = units();
+    ui.table.classList.toggle('no-classes', !objects.some(objectClass));
+    const heading = { label: 'Object', length: `Length (${u})`, width: `Width (${u})`, diagonal: `Diagonal (${u})`,
+                      area: `Area (${u}²)`, uncertainty: `± (${u})`, notes: 'Notes' };
     for (const o of objects) {
       const tr = el('tr', { 'data-id': o.id, 'data-center-px': `${o.center_px[0]},${o.center_px[1]}`,
                             'data-source': o.source || 'segmented' });
       if (o.id === state.selected) tr.classList.add('selected');
       const cells = [
-        ['id', String(o.id)], ['label', o.label], ['length', fmt(o.length, u)],
+        ['id', `#${o.id}`], ['label', objectClass(o)], ['length', fmt(o.length, u)],
         ['width', fmt(o.width, u)], ['diagonal', fmt(o.diagonal, u)], ['area', fmt(o.area, u)],
         ['uncertainty', `± ${fmt(o.uncertainty, u)}`], ['notes', objectFlags(o).join('; ')],
       ];
       for (const [field, text] of cells) {
-        const td = el('td', { 'data-field': field }, text);
+        // data-label heads each figure when the rows are laid out as cards (narrow screens).
+        const td = el('td', { 'data-field': field, 'data-label': heading[field] || '' }, text);
         if (['length', 'width', 'diagonal', 'uncertainty'].includes(field)) td.title = u;
         if (field === 'area') td.title = `${u}²`;
         if (['length', 'width', 'diagonal', 'area', 'uncertainty'].includes(field)) {
@@ -427,7 +546,7 @@
         }
         tr.appendChild(td);
       }
-      const removeCell = el('td');
+      const removeCell = el('td', { 'data-field': 'remove' });
       const remove = el('button', { class: 'remove', type: 'button', 'aria-label': `Remove object ${o.id}`,
                                     title: 'Remove from the results' }, '×');
       remove.addEventListener('click', (e) => { e.stopPropagation(); removeObject(o.id); });
@@ -455,10 +574,11 @@
   function renderNotes() {
     ui.notes.replaceChildren();
     if (!state.report || !Array.isArray(state.report.notes)) return;
-    for (const n of state.report.notes) ui.notes.appendChild(el('li', {}, n));
+    for (const n of state.report.notes) ui.notes.appendChild(el('li', {}, words.note(n)));
     const ref = state.report.reference;
     if (ref && ref.confidence !== undefined && !state.report.error) {
-      ui.notes.appendChild(el('li', {}, `Reference ${ref.type} found with confidence ${Number(ref.confidence).toFixed(2)}` +
+      const what = ref.shape === 'disc' ? `Coin of ${ref.short_mm} mm` : `Reference ${ref.type}`;
+      ui.notes.appendChild(el('li', {}, `${what} found with confidence ${Number(ref.confidence).toFixed(2)}` +
         (ref.perspective_corrected ? ', perspective corrected.' : '.')));
     }
   }
@@ -480,6 +600,7 @@
   function setRuler(active) {
     state.ruler.active = active;
     state.ruler.points = [];
+    state.ruler.drag = null;
     ui.rulerButton.setAttribute('aria-pressed', String(active));
     ui.overlay.classList.toggle('ruler-mode', active);
     hideTooltip();
@@ -510,11 +631,11 @@
       ui.rulerResult.textContent = '';
       delete ui.rulerResult.dataset.mm;
     } else if (mm === null) {
-      ui.rulerResult.textContent = pts.length === 0 ? 'Click the first point on the photo.' : 'Click the second point.';
+      ui.rulerResult.textContent = pts.length === 0 ? 'Click two points, or drag between them.' : 'Click the second point.';
       delete ui.rulerResult.dataset.mm;
     } else {
       const u = units();
-      ui.rulerResult.textContent = `Distance on the sheet plane: ${fmtLen(mm / MM_PER_UNIT[u], u)}`;
+      ui.rulerResult.textContent = `Distance on the sheet: ${fmtLen(mm / MM_PER_UNIT[u], u)}`;
       ui.rulerResult.dataset.mm = mm.toFixed(3);
     }
     if (!layer || !state.ruler.active) return;
@@ -578,14 +699,44 @@
     measure();
   });
 
-  ui.overlay.addEventListener('click', (e) => {
-    if (state.box.active) return;
-    if (!state.ruler.active) { if (state.selected !== null) select(null); return; }
+  // The ruler takes two clicks (taps), or one drag from the first point to the second.
+  const DRAG_SCREEN_PX = 6;  // a press that moves less than this is a click
+  ui.overlay.addEventListener('pointerdown', (e) => {
+    if (!state.ruler.active || state.box.active || e.button > 0) return;
     const p = imagePointFromEvent(e);
     if (!p) return;
-    if (state.ruler.points.length >= 2) state.ruler.points = [];
-    state.ruler.points.push(p);
+    e.preventDefault();
+    ui.overlay.setPointerCapture(e.pointerId);
+    state.ruler.drag = { start: p, screen: [e.clientX, e.clientY], moved: false,
+                         before: state.ruler.points.length === 1 ? state.ruler.points.slice() : [] };
+  });
+  ui.overlay.addEventListener('pointermove', (e) => {
+    const drag = state.ruler.drag;
+    if (!state.ruler.active || !drag) return;
+    if (!drag.moved && Math.hypot(e.clientX - drag.screen[0], e.clientY - drag.screen[1]) < DRAG_SCREEN_PX) return;
+    const p = imagePointFromEvent(e);
+    if (!p) return;
+    drag.moved = true;
+    state.ruler.points = [drag.start, p];
     renderRuler();
+  });
+  const endRulerPress = (e, cancelled) => {
+    const drag = state.ruler.drag;
+    if (!state.ruler.active || !drag) return;
+    state.ruler.drag = null;
+    const p = imagePointFromEvent(e) || drag.start;
+    if (drag.moved) {
+      state.ruler.points = [drag.start, p];
+    } else if (!cancelled) {
+      state.ruler.points = drag.before.length === 1 ? [drag.before[0], drag.start] : [drag.start];
+    }
+    renderRuler();
+  };
+  ui.overlay.addEventListener('pointerup', (e) => endRulerPress(e, false));
+  ui.overlay.addEventListener('pointercancel', (e) => endRulerPress(e, true));
+  ui.overlay.addEventListener('click', () => {
+    if (state.box.active || state.ruler.active) return;
+    if (state.selected !== null) select(null);
   });
   ui.rulerButton.addEventListener('click', () => setRuler(!state.ruler.active));
 
@@ -604,17 +755,19 @@
     return /[",\n\r]/.test(s) ? `"${s.replace(/"/g, '""')}"` : s;
   }
 
+  // Figures rounded as the table shows them (the JSON download keeps the server's precision).
   function makeCsv() {
     const u = units();
-    const header = ['image', 'id', 'label', `length_${u}`, `width_${u}`, `extent_x_${u}`, `extent_y_${u}`,
+    const n = (v) => fmt(v, u);
+    const header = ['image', 'id', 'class', `length_${u}`, `width_${u}`, `extent_x_${u}`, `extent_y_${u}`,
                     `diagonal_${u}`, `area_${u}2`, `max_feret_${u}`, `uncertainty_${u}`,
                     `center_x_${u}`, `center_y_${u}`, 'has_height', 'height_corrected',
                     'overhangs_sheet', 'touches_image_border', 'score'];
     const lines = [header.join(',')];
     for (const o of keptObjects()) {
-      lines.push([state.report.image.name, o.id, o.label, o.length, o.width, o.extent_x, o.extent_y,
-                  o.diagonal, o.area, o.max_feret, o.uncertainty, o.center_sheet[0], o.center_sheet[1],
-                  o.has_height, o.height_corrected, o.overhangs_sheet, o.touches_image_border, o.score]
+      lines.push([state.report.image.name, o.id, objectClass(o), n(o.length), n(o.width), n(o.extent_x), n(o.extent_y),
+                  n(o.diagonal), n(o.area), n(o.max_feret), n(o.uncertainty), n(o.center_sheet[0]), n(o.center_sheet[1]),
+                  o.has_height, o.height_corrected, o.overhangs_sheet, o.touches_image_border, Number(o.score).toFixed(3)]
         .map(csvCell).join(','));
     }
     return lines.join('\n') + '\n';
@@ -704,16 +857,18 @@
   // ---------- input wiring ----------
   ui.fileInput.addEventListener('change', () => { chooseFile(ui.fileInput.files[0]); ui.fileInput.value = ''; });
   ui.cameraInput.addEventListener('change', () => { chooseFile(ui.cameraInput.files[0]); ui.cameraInput.value = ''; });
-  ui.measureButton.addEventListener('click', measure);
+  ui.measureButton.addEventListener('click', () => measure());
   ui.reference.addEventListener('change', () => {
     state.discAt = null;
     ui.customSize.hidden = ui.reference.value !== 'custom';
     ui.discSize.hidden = ui.reference.value !== 'disc';
     measure();
   });
-  for (const input of [ui.customW, ui.customH, ui.discD, ui.units, ui.method, ui.objectHeight, ui.detector]) {
-    input.addEventListener('change', measure);
+  for (const input of [ui.customW, ui.customH, ui.discD, ui.method, ui.objectHeight, ui.detector, ui.fullResolution]) {
+    input.addEventListener('change', () => measure());
   }
+  // Other units are the same measurement: what was removed stays removed, the ruler is converted.
+  ui.units.addEventListener('change', () => measure({ keepRemoved: true }));
   // Dropping anywhere on the page works; the drop zone shows where.
   let dragDepth = 0;
   document.addEventListener('dragenter', (e) => { e.preventDefault(); dragDepth++; ui.dropZone.classList.add('dragging'); });
@@ -729,7 +884,12 @@
   ui.dropZone.addEventListener('keydown', (e) => {
     if (e.key === 'Enter' || e.key === ' ') { e.preventDefault(); ui.fileInput.click(); }
   });
-  ui.photo.addEventListener('load', render);
+  ui.photo.addEventListener('load', () => { showPhoto(true); render(); });
+  ui.photo.addEventListener('error', () => {
+    if (!ui.photo.getAttribute('src')) return;
+    showPhoto(false, 'This file cannot be shown as a photo.');
+    render();
+  });
   window.addEventListener('resize', () => { renderOverlay(); renderRuler(); });
 
   setStatus('idle', 'Choose a photo to start.');
