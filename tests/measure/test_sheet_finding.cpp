@@ -108,6 +108,19 @@ TEST(SheetFinding, ACardAcrossTheTopSideIsNotTakenForTheSide) {
   }
 }
 
+TEST(SheetFinding, PaperInDimLightUnderHeavyGrain) {
+  // Dim light: paper 66 on a mottled table of 52, and grain of 22 grey levels per pixel, stronger
+  // than the step itself. Pixel by pixel the edge is not there; along the side it is.
+  cv::Mat photo = textured_table(52, 6, 11, {0.7, 1.0, 1.3});
+  const ImageQuad truth = sheet_corners();
+  fill(photo, {truth.begin(), truth.end()}, cv::Scalar(52, 66, 80));
+  add_noise(photo, 22, 12);
+  const SheetReport r = detect_sheet(photo, {});
+  ASSERT_TRUE(r.sheet) << r.reason;
+  EXPECT_LT(corner_error(*r.sheet, truth), 2.0);
+  EXPECT_GE(r.sheet->confidence, 0.6);
+}
+
 TEST(SheetFinding, TheSamePhotoGetsTheSameConfidenceAtHalfSize) {
   cv::Mat photo = textured_table(120, 8, 7, {0.8, 1.0, 1.2});
   const ImageQuad truth = sheet_corners();

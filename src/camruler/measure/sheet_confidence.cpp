@@ -32,8 +32,10 @@ SheetConfidenceTerms sheet_confidence(const QuadFit& fit, const RectangleInPersp
   double bow = 0;
   for (const SideSupport& s : fit.sides) bow = std::max(bow, s.bow_px);
   const double diagonal = quad_diagonal(fit.quad);
-  t.straightness =
-      gaussian(std::max(0.0, fit.rms_px - 0.35), 0.6) * (1.0 - ramp(bow / diagonal, 0.003, 0.008));
+  // The scatter expected of a sharp edge grows with the band its points were accepted in.
+  const double band = fit.inlier_band_px;
+  t.straightness = gaussian(std::max(0.0, fit.rms_px - 0.35 * band), 0.6 * band) *
+                   (1.0 - ramp(bow / diagonal, 0.003, 0.008));
   const double step_balance = contrast_max > 0 ? std::max(0.0, contrast_min) / contrast_max : 0.0;
   const double paper_balance = inside_max > 0 ? inside_min / inside_max : 0.0;
   double outside_spread = 0;

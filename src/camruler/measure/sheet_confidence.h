@@ -8,7 +8,8 @@
 //   those points along the side). Objects across a side or a covered corner lower it; a side that
 //   is table texture or an object's outline rarely keeps a clean line over the whole side.
 // - straightness: the RMS distance of the edge points to their line, in pixels (the edge's own
-//   sharpness, a fraction of a pixel for paper at any resolution), and how far the sides bow
+//   sharpness, a fraction of a pixel for paper at any resolution; in proportion to the inlier band
+//   where the photo was smoothed against grain), and how far the sides bow
 //   (lens distortion) relative to the sheet's diagonal, which moves the line intersections.
 // - contrast: every side is a step of the same sign (paper brighter than what lies beyond it) and
 //   of a comparable height; the paper just inside each side is of a comparable brightness; what

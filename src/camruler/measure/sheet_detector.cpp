@@ -2,6 +2,7 @@
 
 #include "camruler/measure/sheet_confidence.h"
 #include "camruler/measure/sheet_line_candidates.h"
+#include "camruler/measure/sheet_noise.h"
 #include "camruler/measure/sheet_orientation.h"
 #include "camruler/measure/sheet_region_candidates.h"
 #include "camruler/measure/sheet_side_fit.h"
@@ -70,8 +71,8 @@ struct Evaluated {
 
 std::optional<SheetDetection> evaluate_candidate(const cv::Mat& gray, const cv::Mat& bgr,
                                                  const QuadCandidate& c, const ReferenceSpec& ref,
-                                                 double coarse_px) {
-  auto fit = fit_quad_sides(gray, bgr, c.quad, std::max(6.0, 4.0 * coarse_px));
+                                                 double coarse_px, double blur_sigma_px) {
+  auto fit = fit_quad_sides(gray, bgr, c.quad, std::max(6.0, 4.0 * coarse_px), blur_sigma_px);
   if (!fit) return std::nullopt;
   auto oriented = orient_sheet(fit->quad, ref.aspect(), gray.size());
   if (!oriented) return std::nullopt;
@@ -162,12 +163,18 @@ SheetReport detect_sheet(const cv::Mat& bgr, const SheetDetectorOptions& options
   if (scale < 1.0)
     cv::resize(bgr, small, cv::Size(), scale, scale, cv::INTER_AREA);
   else
-    small = bgr;
+    small = bgr.clone();
 
-  const cv::Mat gray = luma_image(bgr);
+  // Grain in dim light makes edges of its own: both searches run on images smoothed to match.
+  cv::Mat gray = luma_image(bgr);
+  const double noise = luma_noise(gray);
+  const double blur_sigma = noise_blur_sigma(noise, 1.0);
+  gray = smooth_against_noise(gray, noise, 1.0);
+  if (const double sigma = noise_blur_sigma(noise, scale); sigma > 0)
+    cv::GaussianBlur(small, small, cv::Size(0, 0), sigma);
   std::vector<Evaluated> evaluated;
   for (const QuadCandidate& c : coarse_candidates(small, 1.0 / scale))
-    if (auto det = evaluate_candidate(gray, bgr, c, options.reference, 1.0 / scale))
+    if (auto det = evaluate_candidate(gray, bgr, c, options.reference, 1.0 / scale, blur_sigma))
       evaluated.push_back({*det, interior_chroma(bgr, det->corners_in_image)});
   resolve_rivals(evaluated);
   // Distinct sheets: hypotheses that do not overlap a better one.

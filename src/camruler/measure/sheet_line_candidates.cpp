@@ -91,7 +91,6 @@ std::vector<EdgeLine> merge_segments(const std::vector<cv::Vec4i>& segments, con
       polarity[target - lines.data()] += pol * (n.dot(target->bright_normal) >= 0 ? 1 : -1);
       continue;
     }
-    if (int(lines.size()) >= kMaxLines) continue;
     EdgeLine l;
     l.line = Line2d{a, d};
     l.bright_normal = n;  // sign fixed below from the accumulated polarity
@@ -104,6 +103,11 @@ std::vector<EdgeLine> merge_segments(const std::vector<cv::Vec4i>& segments, con
   // Sobel gradient points towards the brighter side.
   for (size_t i = 0; i < lines.size(); ++i)
     if (polarity[i] < 0) lines[i].bright_normal *= -1.0;
+  // The best supported lines: a faint paper edge on a textured table comes in several short
+  // segments, which only together outweigh the texture's single ones.
+  std::stable_sort(lines.begin(), lines.end(),
+                   [](const EdgeLine& a, const EdgeLine& b) { return a.support > b.support; });
+  if (int(lines.size()) > kMaxLines) lines.resize(kMaxLines);
   return lines;
 }
 

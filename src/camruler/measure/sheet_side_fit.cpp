@@ -31,6 +31,13 @@ double median(std::vector<double> v) {
 // a few levels only.
 constexpr double kMinStep = 1.5;
 
+// What counts as the paper's edge in one profile, and where its two levels are read.
+struct EdgeCriteria {
+  double min_step = kMinStep;    // smallest peak slope, grey levels per pixel
+  double level_offset_px = 2.0;  // distance from the edge at which inside and outside are read
+  double inlier_px = 1.0;        // distance from the fitted side within which a point is on it
+};
+
 struct EdgePoint {
   cv::Point2d point;
   double t = 0;        // position along the side, 0..1
@@ -44,7 +51,7 @@ struct EdgePoint {
 // levels, and averaging along the (straight) edge lowers the noise without blurring the step.
 std::optional<EdgePoint> edge_across(const cv::Mat& gray, const cv::Point2d& p,
                                      const cv::Point2d& outward, double search, double spread,
-                                     double min_step) {
+                                     const EdgeCriteria& criteria) {
   constexpr double kStep = 0.5;
   const int m = int(2 * search / kStep) + 1;
   const cv::Point2d along(-outward.y, outward.x);
@@ -65,14 +72,14 @@ std::optional<EdgePoint> edge_across(const cv::Mat& gray, const cv::Point2d& p,
   double best_g = 0;
   for (int k = 1; k + 1 < m; ++k)
     if (const double g = grad(k); g > best_g) best_g = g, best = k;
-  if (best < 2 || best > m - 3 || best_g < min_step) return std::nullopt;
+  if (best < 2 || best > m - 3 || best_g < criteria.min_step) return std::nullopt;
   const double g0 = grad(best - 1), g1 = best_g, g2 = grad(best + 1);
   const double denom = g0 - 2 * g1 + g2;
   const double offset = std::abs(denom) > 1e-9 ? 0.5 * (g0 - g2) / denom : 0.0;
   EdgePoint e;
   e.point = p + (-search + (best + std::clamp(offset, -0.5, 0.5)) * kStep) * outward;
-  // The step's two levels, a little away from the edge (its blur spans a pixel or two).
-  const int reach = 4;  // samples of kStep
+  // The step's two levels, a little away from the edge (clear of its blur).
+  const int reach = int(std::lround(criteria.level_offset_px / kStep));
   e.inside = profile[std::max(0, best - reach)];
   e.outside = profile[std::min(m - 1, best + reach)];
   return e;
@@ -99,14 +106,15 @@ double bow(const std::vector<EdgePoint>& edges, const Line2d& line, double band)
 }
 
 std::optional<SideSupport> fit_side(const cv::Mat& gray, const cv::Point2d& a, const cv::Point2d& b,
-                                    const cv::Point2d& outward, double search, double min_step) {
+                                    const cv::Point2d& outward, double search,
+                                    const EdgeCriteria& criteria) {
   const double len = cv::norm(b - a);
   const int n = std::clamp(int(len / 6.0), 16, 160);
   const double spread = std::min(2.0, 0.9 * len / n / 3);
   std::vector<EdgePoint> edges;
   for (int i = 0; i < n; ++i) {
     const double t = 0.05 + 0.9 * (i + 0.5) / n;
-    if (auto e = edge_across(gray, a + t * (b - a), outward, search, spread, min_step)) {
+    if (auto e = edge_across(gray, a + t * (b - a), outward, search, spread, criteria)) {
       e->t = t;
       edges.push_back(*e);
     }
@@ -114,7 +122,7 @@ std::optional<SideSupport> fit_side(const cv::Mat& gray, const cv::Point2d& a, c
   if (int(edges.size()) < std::max(6, n / 5)) return std::nullopt;
   std::vector<cv::Point2d> points;
   for (const auto& e : edges) points.push_back(e.point);
-  auto fit = fit_line_robust(points, 1.0);
+  auto fit = fit_line_robust(points, criteria.inlier_px);
   if (!fit) return std::nullopt;
   SideSupport s;
   s.line = fit->line;
@@ -138,7 +146,8 @@ std::optional<SideSupport> fit_side(const cv::Mat& gray, const cv::Point2d& a, c
   return s;
 }
 
-std::optional<QuadFit> fit_once(const cv::Mat& gray, const ImageQuad& quad, double search) {
+std::optional<QuadFit> fit_once(const cv::Mat& gray, const ImageQuad& quad, double search,
+                                const EdgeCriteria& criteria) {
   QuadFit fit;
   const cv::Point2d centre = quad_centre(quad);
   for (int i = 0; i < 4; ++i) {
@@ -148,14 +157,14 @@ std::optional<QuadFit> fit_once(const cv::Mat& gray, const ImageQuad& quad, doub
     const cv::Point2d d = (b - a) / len;
     cv::Point2d normal(d.y, -d.x);
     if (normal.dot((a + b) * 0.5 - centre) < 0) normal = -normal;
-    auto side = fit_side(gray, a, b, normal, search, kMinStep);
+    auto side = fit_side(gray, a, b, normal, search, criteria);
     // Under strong fall-off (flash, vignetting) a bright-region outline follows an
     // iso-brightness line inside the paper rather than its edge: search much wider outwards,
     // from just inside the outline to 30 % of the side's length beyond it.
     const double reach = 0.15 * len;
     if (!side)
       side = fit_side(gray, a + normal * (reach - search), b + normal * (reach - search), normal,
-                      reach + search, kMinStep);
+                      reach + search, criteria);
     if (!side) return std::nullopt;
     fit.sides[i] = *side;
   }
@@ -174,16 +183,19 @@ std::optional<QuadFit> fit_once(const cv::Mat& gray, const ImageQuad& quad, doub
   return fit;
 }
 
-// Median chromaticity of the pixels at `offset` px along `outward` from the points.
+// Median chromaticity at `offset` px along `outward` from the points, each read as the mean of a
+// square of 2 * half_box + 1 px (in grainy photos single pixels carry more noise than colour).
 cv::Vec3d chromaticity_near(const cv::Mat& bgr, const std::vector<cv::Point2d>& points,
-                            const cv::Point2d& outward, double offset) {
+                            const cv::Point2d& outward, double offset, int half_box) {
   std::array<std::vector<double>, 3> channels;
   for (const cv::Point2d& q : points) {
     const cv::Point2d p = q + offset * outward;
     const int x = int(std::lround(p.x)), y = int(std::lround(p.y));
-    if (x < 0 || y < 0 || x >= bgr.cols || y >= bgr.rows) continue;
-    const cv::Vec3b v = bgr.at<cv::Vec3b>(y, x);
-    const double sum = double(v[0]) + v[1] + v[2] + 3.0;
+    if (x < half_box || y < half_box || x + half_box >= bgr.cols || y + half_box >= bgr.rows)
+      continue;
+    const cv::Scalar v =
+        cv::mean(bgr(cv::Rect(x - half_box, y - half_box, 2 * half_box + 1, 2 * half_box + 1)));
+    const double sum = v[0] + v[1] + v[2] + 3.0;
     for (int c = 0; c < 3; ++c) channels[c].push_back((v[c] + 1.0) / sum);
   }
   if (channels[0].empty()) return {1.0 / 3, 1.0 / 3, 1.0 / 3};
@@ -192,7 +204,7 @@ cv::Vec3d chromaticity_near(const cv::Mat& bgr, const std::vector<cv::Point2d>& 
 
 // The colour beyond each side relative to the paper just inside it (a few px from the edge
 // either way, clear of its blur), at the side's inlier edge points.
-void add_outside_colour(const cv::Mat& bgr, QuadFit& fit) {
+void add_outside_colour(const cv::Mat& bgr, double offset, int half_box, QuadFit& fit) {
   const cv::Point2d centre = quad_centre(fit.quad);
   for (int i = 0; i < 4; ++i) {
     const cv::Point2d a = fit.quad[i], b = fit.quad[(i + 1) % 4];
@@ -201,8 +213,8 @@ void add_outside_colour(const cv::Mat& bgr, QuadFit& fit) {
     if (outward.dot((a + b) * 0.5 - centre) < 0) outward = -outward;
     const auto& points = fit.sides[i].inlier_points;
     if (points.empty()) continue;
-    const cv::Vec3d out = chromaticity_near(bgr, points, outward, 4.0);
-    const cv::Vec3d in = chromaticity_near(bgr, points, outward, -4.0);
+    const cv::Vec3d out = chromaticity_near(bgr, points, outward, offset, half_box);
+    const cv::Vec3d in = chromaticity_near(bgr, points, outward, -offset, half_box);
     cv::Vec3d relative(out[0] / in[0], out[1] / in[1], out[2] / in[2]);
     relative *= 1.0 / (relative[0] + relative[1] + relative[2]);
     fit.sides[i].outside_chromaticity = relative;
@@ -219,18 +231,31 @@ cv::Mat luma_image(const cv::Mat& bgr) {
 }
 
 std::optional<QuadFit> fit_quad_sides(const cv::Mat& gray, const cv::Mat& bgr,
-                                      const ImageQuad& coarse, double search_px) {
+                                      const ImageQuad& coarse, double search_px,
+                                      double blur_sigma_px) {
   CV_Assert(gray.type() == CV_32FC1 && bgr.type() == CV_8UC3 && gray.size() == bgr.size());
+  // A step's peak slope falls with the width of its blur: the lens's own (about a pixel) combined
+  // with the smoothing.
+  EdgeCriteria criteria;
+  criteria.min_step = kMinStep / std::sqrt(1.0 + blur_sigma_px * blur_sigma_px);
+  criteria.level_offset_px = 2.0 + 1.5 * blur_sigma_px;
+  // Residual grain moves each smoothed edge point more than a pixel; the line through many of
+  // them is still accurate.
+  criteria.inlier_px = 1.0 + 0.25 * blur_sigma_px;
   // Two passes: a wide search from the coarse outline, then a narrow one around the first fit
   // (whose sides are then sampled between the refined corners).
-  auto first = fit_once(gray, coarse, search_px);
+  auto first =
+      fit_once(gray, coarse, std::max(search_px, 2.0 * criteria.level_offset_px), criteria);
   if (!first || !quad_is_convex(first->quad) || quad_signed_area(first->quad) <= 0)
     return std::nullopt;
-  auto second = fit_once(gray, first->quad, 3.0);
+  auto second = fit_once(gray, first->quad, std::max(3.0, criteria.level_offset_px + 1), criteria);
   QuadFit& fit = second && quad_is_convex(second->quad) && quad_signed_area(second->quad) > 0
                      ? *second
                      : *first;
-  add_outside_colour(bgr, fit);
+  // Read clear of the edge's blur, over squares as wide as the smoothing against noise.
+  const int half_box = int(std::lround(blur_sigma_px / 2));
+  add_outside_colour(bgr, 4.0 + half_box + blur_sigma_px, half_box, fit);
+  fit.inlier_band_px = criteria.inlier_px;
   return fit;
 }
 

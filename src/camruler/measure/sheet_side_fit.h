@@ -43,6 +43,9 @@ struct QuadFit {
   std::array<SideSupport, 4> sides;
   double inlier_fraction = 0;  // over all four sides
   double rms_px = 0;           // over all inliers
+  // Distance from its side within which an edge point counted as on it, px: 1 on a clean photo,
+  // more where the photo was smoothed against grain (the points scatter more, the line does not).
+  double inlier_band_px = 1.0;
 };
 
 // The photo's luma (0.299 R + 0.587 G + 0.114 B) as CV_32FC1, the image the sides are fitted on.
@@ -51,8 +54,11 @@ cv::Mat luma_image(const cv::Mat& bgr);
 // `gray`: the photo's luma, CV_32FC1 (luma_image). `coarse` must be clockwise as displayed.
 // `search_px`: half-width of the window across each side in which the edge is looked for. nullopt
 // when a side has too few edge points. `bgr`: the photo `gray` was made from, for the colour beyond
-// each side.
+// each side. `blur_sigma_px`: the Gaussian blur `gray` was smoothed with against noise
+// (sheet_noise.h); it spreads a step over more pixels, so the smallest slope taken for an edge is
+// lowered to match.
 std::optional<QuadFit> fit_quad_sides(const cv::Mat& gray, const cv::Mat& bgr,
-                                      const ImageQuad& coarse, double search_px);
+                                      const ImageQuad& coarse, double search_px,
+                                      double blur_sigma_px = 0);
 
 }  // namespace camruler::measure
