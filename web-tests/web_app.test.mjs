@@ -240,12 +240,19 @@ try {
   server = await startServer();
   check('camruler serve prints the URL to open', /^http:\/\/127\.0\.0\.1:\d+\/$/.test(server.url), server.url);
 
-  browser = await chromium.launch({
-    executablePath: chromiumPath,
-    headless: true,
-    args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-           '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-  });
+  try {
+    browser = await chromium.launch({
+      executablePath: chromiumPath,
+      headless: true,
+      args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+             '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+    });
+  } catch (e) {
+    // A Chromium that cannot start here (missing libraries, no /dev/shm) says nothing about the app.
+    server.child.kill('SIGTERM');
+    fs.rmSync(work, { recursive: true, force: true });
+    skip(`Chromium at ${chromiumPath} did not start: ${String(e.message || e).split('\n')[0]}`);
+  }
   const consoleErrors = [];
   const desktop = await browser.newContext({ viewport: { width: 1366, height: 900 }, acceptDownloads: true });
   const page = await desktop.newPage();
