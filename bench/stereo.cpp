@@ -1,5 +1,6 @@
-// Stereo throughput on 640x480 pairs: YOLOv8n at 480 on every left frame (the paper's setting),
-// detection every 3rd / 5th frame with the BoT-SORT tracker carrying the boxes in between, and the
+// Stereo throughput on 640x480 pairs through camruler::stereo::StereoPipeline (what `stereo run`
+// runs): YOLOv8n at 480 on every left frame (the paper's setting), detection every 3rd / 5th
+// frame with the BoT-SORT tracker carrying the boxes in between, two frames in flight, and the
 // stereo part alone (NCC matching + model, per object). Frames per second is the `fps` counter.
 // rect:1 runs the network on the frame's aspect (480x384) instead of the square 480x480.
 //
@@ -9,21 +10,16 @@
 // people); the right frame is the same photo moved 24 px left (a fronto-parallel scene), so the
 // detector, the tracker and the matcher all do their real work. Needs
 // ../shared/models/yolov8n-coco-opset12.onnx for the detector cases (skipped when absent).
-#include "camruler/detect/frame_parallel_detector.h"
-#include "camruler/detect/letterbox.h"
-#include "camruler/detect/yolo_detector.h"
 #include "camruler/stereo/distance_model.h"
 #include "camruler/stereo/ncc_matcher.h"
-#include "camruler/track/tracker.h"
+#include "camruler/stereo/stereo_pipeline.h"
 
 #include <benchmark/benchmark.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include <deque>
 #include <filesystem>
-#include <future>
-#include <memory>
+#include <variant>
 
 namespace {
 
@@ -55,67 +51,62 @@ const Pair& pair() {
   return p;
 }
 
-// rect: the frame's aspect at imgsz 480 (480x384 for 640x480, what Ultralytics' predictor runs on
-// video), else the square 480x480 input.
-std::unique_ptr<camruler::detect::YoloDetector> make_detector(benchmark::State& state, bool rect) {
+// Takes the next measured frame if one is ready, counting its matched objects with a distance.
+bool pipeline_ready(camruler::stereo::StereoPipeline& pipeline, long& objects) {
+  auto frame = pipeline.next_ready();
+  if (!frame) return false;
+  for (const auto& obj : frame->objects) objects += obj.estimate.has_value();
+  return true;
+}
+
+// StereoPipeline options for the benchmark: the detector (at imgsz 480, the frame's aspect when
+// rect), BoT-SORT, the whole-box NCC match (the paper's) and the pinhole model.
+camruler::stereo::StereoPipelineOptions pipeline_options(int every, int workers, bool rect) {
+  camruler::stereo::StereoPipelineOptions o;
+  camruler::stereo::DetectorObjects detector;
+  detector.model_path = kModel.string();
+  detector.input_size = 480;
+  detector.square = !rect;
+  o.objects = detector;
+  o.detect_every = every;
+  o.detect_workers = workers;
+  o.model = camruler::stereo::DistanceModel::pinhole(550, 75);
+  o.match.method = camruler::stereo::MatchMethod::kWholeBox;
+  o.band_px = 3;
+  return o;
+}
+
+// stereo run's work per frame through camruler::stereo::StereoPipeline: grey conversion of both
+// sides, detection every `every` frames (the tracks' Kalman velocity carries the boxes in
+// between), tracking, matching, model. With workers > 1 the detectors work ahead.
+void run_pipeline(benchmark::State& state, int every, int workers, bool rect) {
   if (!fs::exists(kModel)) {
     state.SkipWithError("../shared/models/yolov8n-coco-opset12.onnx is absent");
-    return nullptr;
+    return;
   }
-  camruler::detect::YoloOptions options;
-  options.model_path = kModel.string();
-  options.input_size = 480;
-  if (rect) {
-    const cv::Size input = camruler::detect::rect_input_size(pair().left.size(), 480);
-    options.input_size = input.width;
-    options.input_height = input.height;
+  auto made = camruler::stereo::StereoPipeline::create(pipeline_options(every, workers, rect));
+  if (auto* e = std::get_if<camruler::stereo::PipelineError>(&made)) {
+    state.SkipWithError(e->message.c_str());
+    return;
   }
-  std::string error;
-  auto detector = camruler::detect::YoloDetector::create(options, &error);
-  if (!detector) state.SkipWithError(error.c_str());
-  return detector;
-}
-
-// Matching and the model for every box, as stereo run does after detection.
-int measure(const std::vector<cv::Rect2d>& boxes, const camruler::stereo::DistanceModel& model) {
-  int matched = 0;
-  for (const cv::Rect2d& box : boxes) {
-    const auto m = camruler::stereo::match_in_right(pair().left_gray, pair().right_gray, box);
-    if (m.matched && model.estimate(m.disparity_px, box.width, box.height)) ++matched;
-  }
-  return matched;
-}
-
-// One stereo frame: grey conversion of both sides, detection every `every` frames, tracking,
-// matching, model. Between detections the tracks move on with their Kalman velocity.
-void BM_StereoPipeline(benchmark::State& state) {
-  const int every = int(state.range(0));
-  auto detector = make_detector(state, state.range(1) != 0);
-  if (!detector) return;
-  auto tracker = camruler::track::make_tracker(camruler::track::TrackerConfig::botsort());
-  const auto model = camruler::stereo::DistanceModel::pinhole(550, 75);
-  std::vector<camruler::track::TrackedObject> carried;
-  long frame = 0, objects = 0;
+  auto& pipeline = std::get<camruler::stereo::StereoPipeline>(made);
+  long frames = 0, objects = 0;
   for (auto _ : state) {
-    cv::Mat lg, rg;
-    cv::cvtColor(pair().left, lg, cv::COLOR_BGR2GRAY);
-    cv::cvtColor(pair().right, rg, cv::COLOR_BGR2GRAY);
-    std::vector<cv::Rect2d> boxes;
-    if (frame % every == 0) {
-      carried = tracker->update(detector->detect(pair().left), pair().left);
-    } else {
-      for (auto& t : carried) {
-        t.box_in_image.x += t.velocity_px_per_frame.x;
-        t.box_in_image.y += t.velocity_px_per_frame.y;
+    // One frame out per frame in, once the look-ahead is full.
+    do {
+      if (auto e = pipeline.push(pair().left, pair().right)) {
+        state.SkipWithError(e->message.c_str());
+        return;
       }
-    }
-    for (const auto& t : carried) boxes.push_back(t.box_in_image);
-    objects += measure(boxes, model);
-    benchmark::DoNotOptimize(lg.data);
-    ++frame;
+    } while (!pipeline_ready(pipeline, objects));
+    ++frames;
   }
-  state.counters["fps"] = benchmark::Counter(double(frame), benchmark::Counter::kIsRate);
-  state.counters["objects_per_frame"] = double(objects) / double(std::max(1L, frame));
+  state.counters["fps"] = benchmark::Counter(double(frames), benchmark::Counter::kIsRate);
+  state.counters["objects_per_frame"] = double(objects) / double(std::max(1L, frames));
+}
+
+void BM_StereoPipeline(benchmark::State& state) {
+  run_pipeline(state, int(state.range(0)), 1, state.range(1) != 0);
 }
 BENCHMARK(BM_StereoPipeline)
     ->ArgsProduct({{1, 3, 5}, {0, 1}})
@@ -128,42 +119,7 @@ BENCHMARK(BM_StereoPipeline)
 // per core, each single-threaded), the rest as in BM_StereoPipeline with the rectangular input.
 // What `stereo run --detect-workers 2` does. Registered last: it sets OpenCV's thread count to 1.
 void BM_StereoPipelineFrameParallel(benchmark::State& state) {
-  const int workers = int(state.range(0));
-  if (!fs::exists(kModel)) {
-    state.SkipWithError("../shared/models/yolov8n-coco-opset12.onnx is absent");
-    return;
-  }
-  camruler::detect::YoloOptions options;
-  options.model_path = kModel.string();
-  const cv::Size input = camruler::detect::rect_input_size(pair().left.size(), 480);
-  options.input_size = input.width;
-  options.input_height = input.height;
-  std::string error;
-  auto pool = camruler::detect::FrameParallelDetector::create(options, workers, &error);
-  if (!pool) {
-    state.SkipWithError(error.c_str());
-    return;
-  }
-  auto tracker = camruler::track::make_tracker(camruler::track::TrackerConfig::botsort());
-  const auto model = camruler::stereo::DistanceModel::pinhole(550, 75);
-  std::deque<std::future<std::vector<camruler::detect::Detection>>> in_flight;
-  long frames = 0, objects = 0;
-  for (auto _ : state) {
-    while (int(in_flight.size()) < workers) in_flight.push_back(pool->submit(pair().left));
-    const auto found = in_flight.front().get();
-    in_flight.pop_front();
-    cv::Mat lg, rg;
-    cv::cvtColor(pair().left, lg, cv::COLOR_BGR2GRAY);
-    cv::cvtColor(pair().right, rg, cv::COLOR_BGR2GRAY);
-    std::vector<cv::Rect2d> boxes;
-    for (const auto& t : tracker->update(found, pair().left)) boxes.push_back(t.box_in_image);
-    objects += measure(boxes, model);
-    benchmark::DoNotOptimize(lg.data);
-    ++frames;
-  }
-  for (auto& f : in_flight) f.wait();
-  state.counters["fps"] = benchmark::Counter(double(frames), benchmark::Counter::kIsRate);
-  state.counters["objects_per_frame"] = double(objects) / double(std::max(1L, frames));
+  run_pipeline(state, 1, int(state.range(0)), true);
 }
 
 // The stereo part alone: whole-box and patch NCC matching plus the model, for 6 boxes.

@@ -4,7 +4,7 @@
 # make_stereo_sequence.py) and on ../shared/data/kitti_dev, `track` on fixed detections, `measure`
 # and `locate` on a few ../shared photos. What is missing (../shared, the YOLO model) is skipped
 # and said. The timings of `stereo run`'s summary line (fps, latency_ms) are left out of the
-# comparison; everything else must be identical.
+# comparison (and locate's time in ms); everything else must be identical.
 #
 #   scripts/compare_outputs.sh BEFORE_BINARY AFTER_BINARY [WORK_DIR]
 #
@@ -25,8 +25,10 @@ same=0
 different=0
 skipped=0
 
-# The timings of a stereo summary line vary from run to run.
-strip_timings() { sed -E 's/"fps":[0-9.eE+-]+,?//; s/"latency_ms":\{[^}]*\},?//'; }
+# Timings vary from run to run: the stereo summary's fps and latency_ms, locate's "NNN ms".
+strip_timings() {
+  sed -E 's/"fps":[0-9.eE+-]+,?//; s/"latency_ms":\{[^}]*\},?//; s/[0-9]+(\.[0-9]+)? ms$/N ms/'
+}
 
 # compare NAME COMMAND...: runs COMMAND with {BIN} replaced by each binary and {OUT} by a file it
 # may write; compares stdout, the exit status and the file.
@@ -97,6 +99,21 @@ if [ -f "$model" ]; then
     --conf 0.05
 else
   skip stereo_seq_yolo_2workers "no $model"
+fi
+
+# --- stereo collect, fit and calibrate ---
+compare stereo_collect {BIN} stereo collect "${pair[@]}" --boxes "$seq/boxes_ids.txt" --id 7 \
+  --distances 2400,2420,2440 --object 338x290 -o {OUT}
+printf '%s\n' "distance_mm,disparity_px,box_width_px,box_height_px,object_width_mm,object_height_mm" \
+  "500,82.1,240,180,200,150" "800,51.6,150.5,112.2,200,150" "1100,37.4,109.3,82.1,200,150" \
+  "1400,29.5,86,64.4,200,150" "2000,20.7,60.1,45.2,200,150" >"$work/reference.csv"
+compare stereo_fit_linear {BIN} stereo fit "$work/reference.csv" --type linear -o {OUT}
+compare stereo_fit_mlp {BIN} stereo fit "$work/reference.csv" --epochs 300 -o {OUT}
+opencv_list=/usr/share/doc/opencv-doc/examples/data/stereo_calib.xml
+if [ -f "$opencv_list" ]; then
+  compare stereo_calibrate_list {BIN} stereo calibrate --list "$opencv_list" --json -o {OUT}
+else
+  skip stereo_calibrate_list "no $opencv_list (apt-get install opencv-doc)"
 fi
 
 # --- stereo run on KITTI frames ---

@@ -7,14 +7,13 @@
 #include "stereo_common.h"
 #include "stereo_input.h"
 
-#include "camruler/io/calibration_file.h"
 #include "camruler/io/stereo_calibration_io.h"
+#include "camruler/io/stereo_image_list.h"
 #include "camruler/stereo/board_calibration.h"
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
-#include <filesystem>
 #include <iostream>
 
 namespace camruler::app {
@@ -29,35 +28,6 @@ struct Options {
   double alpha = 0;
   bool json = false;
 };
-
-// OpenCV's stereo_calib.xml: an <imagelist> of left, right, left, right, ... relative paths.
-bool read_image_list(const std::string& path, std::vector<std::string>& left,
-                     std::vector<std::string>& right, std::string& error) {
-  cv::FileStorage fs;
-  try {
-    if (!io::open_calibration_file(path, fs)) {
-      error = "cannot read the image list " + path;
-      return false;
-    }
-  } catch (const cv::Exception&) {
-    error = path + " is not an OpenCV image list (XML/YAML with an imagelist sequence)";
-    return false;
-  }
-  const cv::FileNode list = fs["imagelist"];
-  if (list.type() != cv::FileNode::SEQ || list.size() % 2) {
-    error = path + " needs an `imagelist` with an even number of names (left, right, ...)";
-    return false;
-  }
-  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  bool is_left = true;
-  for (const cv::FileNode& n : list) {
-    std::string name = std::string(n);
-    if (std::filesystem::path(name).is_relative()) name = (dir / name).string();
-    (is_left ? left : right).push_back(name);
-    is_left = !is_left;
-  }
-  return true;
-}
 
 RunFn setup_stereo_calibrate(CLI::App& sub) {
   auto o = std::make_shared<Options>();
@@ -91,13 +61,14 @@ RunFn setup_stereo_calibrate(CLI::App& sub) {
     std::string error;
     std::vector<std::unique_ptr<StereoSource>> sources;
     if (!o->list.empty()) {
-      std::vector<std::string> left, right;
-      if (!read_image_list(o->list, left, right, error)) {
-        std::cerr << me << error << "\n";
+      auto list = io::read_stereo_image_list(o->list);
+      if (auto* e = std::get_if<std::string>(&list)) {
+        std::cerr << me << *e << "\n";
         return int(kExitInput);
       }
-      for (size_t i = 0; i < left.size(); ++i) {
-        auto s = StereoSource::open_pair(left[i], right[i], error);
+      const auto& pairs = std::get<io::StereoImageList>(list);
+      for (size_t i = 0; i < pairs.left.size(); ++i) {
+        auto s = StereoSource::open_pair(pairs.left[i], pairs.right[i], error);
         if (!s) {
           std::cerr << me << error << "\n";
           return int(kExitInput);

@@ -12,8 +12,6 @@
 #include "camruler/io/stereo_model_io.h"
 #include "camruler/stereo/stereo_pipeline.h"
 
-#include <opencv2/videoio.hpp>
-
 #include <chrono>
 #include <fstream>
 #include <iostream>
@@ -153,27 +151,6 @@ int complete_options(Options& o) {
   return kExitOk;
 }
 
-// Writes each frame's line (and video frame) and counts its objects.
-struct Sinks {
-  std::ostream& out;
-  std::string video_path;
-  cv::VideoWriter video;
-  long matched = 0, unmatched = 0;
-
-  int write(const stereo::StereoFrame& frame) {
-    for (const stereo::StereoObject& obj : frame.objects)
-      ++(obj.match.matched ? matched : unmatched);
-    out << stereo_frame_json(frame).dump() << "\n";
-    if (video_path.empty()) return kExitOk;
-    if (!video.isOpened()) {
-      video.open(video_path, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), 30, frame.left.size());
-      if (!video.isOpened()) return fail(kExitOutput, "cannot write the video " + video_path);
-    }
-    video.write(annotated_left(frame));
-    return kExitOk;
-  }
-};
-
 int run(Options& o) {
   if (const int code = complete_options(o)) return code;
   auto made = stereo::StereoPipeline::create(o.pipeline);
@@ -188,7 +165,7 @@ int run(Options& o) {
     file.open(o.output);
     if (!file) return fail(kExitOutput, "cannot write " + o.output);
   }
-  Sinks sinks{o.output.empty() ? std::cout : file, o.video, {}};
+  StereoRunSinks sinks(o.output.empty() ? std::cout : file, o.video);
   double capture_ms = 0;
   const auto start = Clock::now();
   for (long read = 0; o.max_frames <= 0 || read < o.max_frames; ++read) {
@@ -199,17 +176,13 @@ int run(Options& o) {
     capture_ms += ms_since(t);
     if (auto e = pipeline.push(pair->left, pair->right)) return fail(*e, o.calib);
     while (auto frame = pipeline.next_ready())
-      if (const int code = sinks.write(*frame)) return code;
+      if (const std::string e = sinks.write(*frame); !e.empty()) return fail(kExitOutput, e);
   }
   pipeline.finish();
   while (auto frame = pipeline.next_ready())
-    if (const int code = sinks.write(*frame)) return code;
-  const long frames = pipeline.frames_measured();
-  sinks.out << stereo_summary_json(frames, ms_since(start), sinks.matched, sinks.unmatched,
-                                   pipeline.total_times(), capture_ms)
-                   .dump()
-            << "\n";
-  if (frames == 0) return fail(kExitInput, "no frames were read.");
+    if (const std::string e = sinks.write(*frame); !e.empty()) return fail(kExitOutput, e);
+  sinks.write_summary(pipeline, ms_since(start), capture_ms);
+  if (pipeline.frames_measured() == 0) return fail(kExitInput, "no frames were read.");
   return kExitOk;
 }
 

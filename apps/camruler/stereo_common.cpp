@@ -1,5 +1,9 @@
 #include "stereo_common.h"
 
+#include "camruler/io/image_loader.h"
+
+#include <opencv2/imgproc.hpp>
+
 #include <cstdio>
 
 namespace camruler::app {
@@ -17,6 +21,14 @@ std::string fixed(double value, int decimals) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", decimals, value);
   return buf;
+}
+
+std::optional<cv::Mat> load_gray(const std::string& path) {
+  auto loaded = io::load_image(path);
+  if (!std::holds_alternative<cv::Mat>(loaded)) return std::nullopt;
+  cv::Mat gray;
+  cv::cvtColor(std::get<cv::Mat>(loaded), gray, cv::COLOR_BGR2GRAY);
+  return gray;
 }
 
 }  // namespace camruler::app

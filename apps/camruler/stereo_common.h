@@ -1,4 +1,5 @@
-// Helpers shared by the calibrate and stereo commands: board option parsing, text formatting.
+// Helpers shared by the calibrate and stereo commands: board option parsing, text formatting,
+// grey images.
 #pragma once
 
 #include "camruler/stereo/board_calibration.h"
@@ -15,5 +16,8 @@ inline std::optional<cv::Size> parse_size(const std::string& text) {
   return parse_corners(text);
 }
 std::string fixed(double value, int decimals);
+
+// The image at `path` in grey (CV_8UC1), or nullopt when it cannot be read.
+std::optional<cv::Mat> load_gray(const std::string& path);
 
 }  // namespace camruler::app

@@ -98,4 +98,25 @@ cv::Mat annotated_left(const stereo::StereoFrame& frame) {
   return canvas;
 }
 
+std::string StereoRunSinks::write(const stereo::StereoFrame& frame) {
+  for (const stereo::StereoObject& obj : frame.objects)
+    ++(obj.match.matched ? matched_ : unmatched_);
+  out_ << stereo_frame_json(frame).dump() << "\n";
+  if (video_path_.empty()) return {};
+  if (!video_.isOpened()) {
+    video_.open(video_path_, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), 30, frame.left.size());
+    if (!video_.isOpened()) return "cannot write the video " + video_path_;
+  }
+  video_.write(annotated_left(frame));
+  return {};
+}
+
+void StereoRunSinks::write_summary(const stereo::StereoPipeline& pipeline, double wall_ms,
+                                   double capture_ms) {
+  out_ << stereo_summary_json(pipeline.frames_measured(), wall_ms, matched_, unmatched_,
+                              pipeline.total_times(), capture_ms)
+              .dump()
+       << "\n";
+}
+
 }  // namespace camruler::app
