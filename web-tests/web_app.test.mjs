@@ -163,7 +163,8 @@ async function tableRows(page) {
 
 async function pageRefusesFile(page, file, name, what) {
   await page.setInputFiles('#file-input', file);
-  await page.waitForSelector('#status[data-state="error"]', { timeout: 60000 });
+  // The checks below say what stayed when the page never says "error".
+  await page.waitForSelector('#status[data-state="error"]', { timeout: 15000 }).catch(() => {});
   await recordCliWords(page, what);
   const seen = await page.evaluate(() => ({
     photoShown: !document.getElementById('photo').hidden,
@@ -269,8 +270,10 @@ try {
 
   // The drop zone is a named button for screen readers, and Enter on it opens the file chooser:
   // the first photo is chosen from the keyboard.
-  const dropZone = page.getByRole('button', { name: 'Choose a photo, or drop one here' });
-  check('[10] the drop zone is a button named "Choose a photo, or drop one here"', await dropZone.count() === 1);
+  const namedDropZone = page.getByRole('button', { name: 'Choose a photo, or drop one here' });
+  const named = await namedDropZone.count() === 1;
+  check('[10] the drop zone is a button named "Choose a photo, or drop one here"', named);
+  const dropZone = named ? namedDropZone : page.locator('#drop-zone');  // the checks below go on either way
   await dropZone.focus();
   const [chooser] = await Promise.all([page.waitForEvent('filechooser', { timeout: 10000 }), page.keyboard.press('Enter')]);
   await chooser.setFiles(photo);
@@ -415,8 +418,9 @@ try {
           (await page.locator(`#overlay polygon.object-outline[data-id="${removedId}"]`).count()) === 0 &&
           (await page.locator('#restore-button').isVisible()),
         `ids ${inchIds.join(',')}, removed #${removedId}`);
-  await page.click('#restore-button');
-  check('[3] "Restore removed" brings it back', (await page.locator('#objects-table tbody tr').count()) === rows.length &&
+  const restorable = await page.locator('#restore-button').isVisible();
+  if (restorable) await page.click('#restore-button');
+  check('[3] "Restore removed" brings it back', restorable && (await page.locator('#objects-table tbody tr').count()) === rows.length &&
         (await page.locator('#restore-button').isHidden()));
   await page.selectOption('#units', 'mm');
   await waitForResult(page);
