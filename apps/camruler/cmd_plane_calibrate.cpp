@@ -33,6 +33,7 @@ struct PlaneCalibrateArgs {
   std::string json;
   std::string annotate;
   bool keep_background = false;
+  bool no_fallback = false;
 };
 
 int run_plane_calibrate(const PlaneCalibrateArgs& a) {
@@ -63,6 +64,7 @@ int run_plane_calibrate(const PlaneCalibrateArgs& a) {
   options.origin = *origin;
   options.finder = *finder;
   options.x_clockwise = !a.ccw;
+  options.fall_back = !a.no_fallback;
   if (!a.calib.empty()) {
     auto intrinsics = io::read_camera_intrinsics(a.calib);
     if (auto* e = std::get_if<std::string>(&intrinsics)) {
@@ -91,9 +93,11 @@ int run_plane_calibrate(const PlaneCalibrateArgs& a) {
     }
     c.background = std::get<plane::BackgroundReference>(background);
   }
-  std::printf("board %dx%d inner corners, %.2f mm squares, found by %s in %.0f ms\n",
+  const plane::BoardSearchAttempt& last = report.attempts.back();
+  std::printf("board %dx%d inner corners, %.2f mm squares, found by %s at %d px in %.0f ms%s\n",
               board.inner_cols, board.inner_rows, board.square_mm, c.finder.c_str(),
-              report.seconds * 1000);
+              last.searched_side_px, report.seconds * 1000,
+              report.attempts.size() > 1 ? " (after the finders before it failed)" : "");
   std::printf("plane frame: origin %s at (%.1f, %.1f) px, x %s; board %.0f x %.0f mm\n",
               plane::origin_corner_name(c.origin), c.origin_in_image.x, c.origin_in_image.y,
               c.x_clockwise ? "clockwise" : "counter-clockwise", c.board_size_mm.width,
@@ -155,7 +159,10 @@ RunFn setup_plane_calibrate(CLI::App& sub) {
   sub.add_flag("--ccw", args->ccw,
                "x axis counter-clockwise on screen from the origin (default clockwise)");
   sub.add_option("--finder", args->finder,
-                 "sb (OpenCV, default), classic (OpenCV + cornerSubPix) or hough (the paper's)");
+                 "Finder tried first: sb (OpenCV, default), classic (OpenCV + cornerSubPix) or "
+                 "hough (the paper's); the others follow where it fails");
+  sub.add_flag("--no-fallback", args->no_fallback,
+               "Only the --finder, on the reduced copy: no other finder, no full resolution");
   sub.add_option("-o,--out", args->out, "Write the calibration here (YAML, or XML by extension)");
   sub.add_option("--json", args->json, "Write the calibration summary as JSON");
   sub.add_option("--annotate", args->annotate, "Write the photo with corners and axes drawn");

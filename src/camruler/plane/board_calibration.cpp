@@ -1,7 +1,5 @@
 #include "camruler/plane/board_calibration.h"
 
-#include "camruler/plane/hough_board_finder.h"
-
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -31,83 +29,6 @@ std::optional<OriginCorner> parse_origin_corner(const std::string& name) {
     if (name == origin_corner_name(c)) return c;
   }
   return std::nullopt;
-}
-
-const char* board_finder_name(BoardFinder finder) {
-  switch (finder) {
-    case BoardFinder::kOpenCvSB:
-      return "sb";
-    case BoardFinder::kOpenCvClassic:
-      return "classic";
-    case BoardFinder::kHough:
-      return "hough";
-  }
-  return "sb";
-}
-
-std::optional<BoardFinder> parse_board_finder(const std::string& name) {
-  for (BoardFinder f : {BoardFinder::kOpenCvSB, BoardFinder::kOpenCvClassic, BoardFinder::kHough}) {
-    if (name == board_finder_name(f)) return f;
-  }
-  return std::nullopt;
-}
-
-namespace {
-
-cv::Mat to_gray(const cv::Mat& image) {
-  if (image.channels() == 1) return image;
-  cv::Mat gray;
-  cv::cvtColor(image, gray, image.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
-  return gray;
-}
-
-// Smallest distance between neighbouring corners of the grid (px): sizes the refinement window.
-double min_corner_spacing(const std::vector<cv::Point2f>& corners, int cols) {
-  double best = 1e9;
-  for (size_t k = 0; k < corners.size(); ++k) {
-    if ((k + 1) % cols != 0 && k + 1 < corners.size())
-      best = std::min(best, double(cv::norm(corners[k + 1] - corners[k])));
-    if (k + cols < corners.size())
-      best = std::min(best, double(cv::norm(corners[k + cols] - corners[k])));
-  }
-  return best;
-}
-
-void refine_full_resolution(const cv::Mat& gray, std::vector<cv::Point2f>& corners, int cols) {
-  const double spacing = min_corner_spacing(corners, cols);
-  const int half = std::clamp(int(spacing * 0.25), 2, 15);
-  cv::cornerSubPix(gray, corners, cv::Size(half, half), cv::Size(-1, -1),
-                   cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 40, 0.01));
-}
-
-}  // namespace
-
-std::optional<std::vector<cv::Point2f>> find_board_corners(const cv::Mat& image,
-                                                           const BoardSpec& board,
-                                                           BoardFinder finder,
-                                                           int search_max_side_px) {
-  if (image.empty() || !board.valid()) return std::nullopt;
-  const cv::Mat gray = to_gray(image);
-  if (finder == BoardFinder::kHough) return find_board_corners_hough(gray, board);
-  const int side = std::max(gray.cols, gray.rows);
-  const double scale = side > search_max_side_px ? double(search_max_side_px) / side : 1.0;
-  cv::Mat small = gray;
-  if (scale < 1.0) cv::resize(gray, small, cv::Size(), scale, scale, cv::INTER_AREA);
-  const cv::Size pattern(board.inner_cols, board.inner_rows);
-  std::vector<cv::Point2f> corners;
-  bool found = false;
-  if (finder == BoardFinder::kOpenCvSB) {
-    found = cv::findChessboardCornersSB(small, pattern, corners, cv::CALIB_CB_NORMALIZE_IMAGE);
-  } else {
-    found = cv::findChessboardCorners(
-        small, pattern, corners,
-        cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_FAST_CHECK);
-  }
-  if (!found || corners.size() != size_t(board.inner_cols * board.inner_rows)) return std::nullopt;
-  for (cv::Point2f& p : corners)
-    p = cv::Point2f(float((p.x + 0.5) / scale - 0.5), float((p.y + 0.5) / scale - 0.5));
-  refine_full_resolution(gray, corners, board.inner_cols);
-  return corners;
 }
 
 BoardFrame board_frame_from_grid(const std::array<cv::Point2d, 4>& c, const BoardSpec& board,
@@ -246,12 +167,23 @@ BoardCalibrationReport calibrate_board(const cv::Mat& bgr, const BoardSpec& boar
   if (options.intrinsics && options.intrinsics->image_size.area() > 0 &&
       options.intrinsics->image_size != bgr.size())
     return finish("the intrinsics were calibrated for another image size");
-  const auto found = find_board_corners(bgr, board, options.finder, options.search_max_side_px);
-  if (!found)
+  BoardSearchOptions search_options;
+  search_options.first = options.finder;
+  search_options.search_max_side_px = options.search_max_side_px;
+  search_options.fall_back = options.fall_back;
+  BoardSearch search = search_board(bgr, board, search_options);
+  report.attempts = search.attempts;
+  const auto& found = search.corners;
+  if (!found) {
+    std::string tried;
+    for (const BoardSearchAttempt& a : search.attempts)
+      tried += std::string(tried.empty() ? "" : ", ") + board_finder_name(a.finder) + " at " +
+               std::to_string(a.searched_side_px) + " px";
     return finish("no checkerboard with " + std::to_string(board.inner_cols) + "x" +
-                  std::to_string(board.inner_rows) +
-                  " inner corners was found (check --board, lighting, and that the whole board is "
-                  "visible and not covered)");
+                  std::to_string(board.inner_rows) + " inner corners was found (tried " + tried +
+                  "; check --board, lighting, and that the whole board is visible and not "
+                  "covered)");
+  }
   const std::vector<cv::Point2f>& grid = *found;
   const int cols = board.inner_cols, rows = board.inner_rows;
   auto at = [&](int i, int j) { return cv::Point2d(grid[size_t(j * cols + i)]); };
@@ -264,7 +196,7 @@ BoardCalibrationReport calibrate_board(const cv::Mat& bgr, const BoardSpec& boar
   cal.board = board;
   cal.origin = options.origin;
   cal.x_clockwise = options.x_clockwise;
-  cal.finder = board_finder_name(options.finder);
+  cal.finder = board_finder_name(search.finder);
   cal.corners_along_x = frame.corners_along_x;
   cal.corners_along_y = frame.corners_along_y;
   cal.board_size_mm = {board.square_mm * (frame.corners_along_x + 1),

@@ -16,6 +16,9 @@
 // from the camera; `up_sign` in PlaneCalibration says which z sign points towards the camera.
 #pragma once
 
+#include "camruler/plane/board_search.h"
+#include "camruler/plane/board_spec.h"
+
 #include <opencv2/core.hpp>
 
 #include <array>
@@ -25,26 +28,9 @@
 
 namespace camruler::plane {
 
-// A checkerboard by its inner corners (OpenCV's convention, as in `camruler calibrate`): a board
-// of 9 x 7 squares has 8 x 6 inner corners.
-struct BoardSpec {
-  int inner_cols = 8;
-  int inner_rows = 6;
-  double square_mm = 25.0;
-  bool valid() const { return inner_cols >= 2 && inner_rows >= 2 && square_mm > 0; }
-};
-
 enum class OriginCorner { kTopLeft, kTopRight, kBottomRight, kBottomLeft };
 const char* origin_corner_name(OriginCorner corner);  // "tl", "tr", "br", "bl"
 std::optional<OriginCorner> parse_origin_corner(const std::string& name);
-
-enum class BoardFinder {
-  kOpenCvSB,       // cv::findChessboardCornersSB (default: robust, sub-pixel by itself)
-  kOpenCvClassic,  // cv::findChessboardCorners + cv::cornerSubPix
-  kHough,          // the paper's procedure: Canny, Hough lines, line intersections
-};
-const char* board_finder_name(BoardFinder finder);  // "sb", "classic", "hough"
-std::optional<BoardFinder> parse_board_finder(const std::string& name);
 
 // Camera intrinsics from `camruler calibrate` (OpenCV's K and distortion k1 k2 p1 p2 [k3 ...]).
 struct CameraIntrinsics {
@@ -81,7 +67,7 @@ struct PlaneCalibration {
   BoardSpec board;
   OriginCorner origin = OriginCorner::kTopLeft;
   bool x_clockwise = true;
-  std::string finder;                                 // board_finder_name() of the finder used
+  std::string finder;  // board_finder_name() of the finder that found the board
   cv::Matx33d plane_from_image = cv::Matx33d::eye();  // undistorted px -> plane mm (z = 0)
   double mm_per_px = 0;         // the paper's r: average board-cell mm per pixel
   cv::Point2d origin_in_image;  // the paper's O_r (px)
@@ -96,7 +82,10 @@ struct PlaneCalibration {
 };
 
 struct BoardCalibrationOptions {
-  BoardFinder finder = BoardFinder::kOpenCvSB;
+  BoardFinder finder = BoardFinder::kOpenCvSB;  // tried first
+  // When the first finder fails on the reduced copy, try the other finders and the full
+  // resolution image before giving up (board_search.h); false: only the first finder.
+  bool fall_back = true;
   OriginCorner origin = OriginCorner::kTopLeft;
   bool x_clockwise = true;
   // The search runs on a copy reduced to at most this many pixels on its longer side (bounds
@@ -110,17 +99,11 @@ struct BoardCalibrationReport {
   std::optional<PlaneCalibration> calibration;
   std::string reason;  // why there is no calibration (one sentence)
   double seconds = 0;
+  std::vector<BoardSearchAttempt> attempts;  // the finders tried, in order
 };
 
 BoardCalibrationReport calibrate_board(const cv::Mat& bgr, const BoardSpec& board,
                                        const BoardCalibrationOptions& options);
-
-// Inner corners in OpenCV's grid order (inner_cols per row), nullopt when no board of this size
-// is found. Exposed for comparing finders.
-std::optional<std::vector<cv::Point2f>> find_board_corners(const cv::Mat& gray,
-                                                           const BoardSpec& board,
-                                                           BoardFinder finder,
-                                                           int search_max_side_px);
 
 // The plane frame chosen from the four extreme inner corners, given in grid order
 // (0,0), (cols-1,0), (cols-1,rows-1), (0,rows-1): maps grid indices (i, j) of OpenCV's order

@@ -5,7 +5,7 @@
 // Assumes a lens without strong distortion (board lines must stay straight).
 #pragma once
 
-#include "camruler/plane/board_calibration.h"
+#include "camruler/plane/board_spec.h"
 
 #include <opencv2/core.hpp>
 
