@@ -28,6 +28,7 @@ namespace {
 struct LocateArgs {
   std::string image;
   std::string plane_file;
+  std::string background;
   std::string board;
   double square_mm = 0;
   std::string calib;
@@ -158,6 +159,22 @@ int run_locate(const LocateArgs& a) {
     cal = *report.calibration;
   }
 
+  cv::Mat empty;
+  if (!a.background.empty()) {
+    if (!a.model.empty() || !a.seg_model.empty()) {
+      std::cerr << me
+                << "--background finds the objects itself; give it without --model or "
+                   "--seg-model.\n";
+      return kExitUsage;
+    }
+    auto loaded_empty = io::load_image(a.background);
+    if (auto* e = std::get_if<io::LoadError>(&loaded_empty)) {
+      std::cerr << me << "background photo: " << e->message << "\n";
+      return kExitInput;
+    }
+    empty = std::get<cv::Mat>(loaded_empty);
+  }
+
   plane::LocateOptions options;
   options.k = a.k;
   options.anchor = a.anchor == "top" ? plane::CorrectionAnchor::kTopFace
@@ -168,14 +185,17 @@ int run_locate(const LocateArgs& a) {
   if (detector) detections = detector->detect(bgr);
   plane::ModelFacesReport faces;
   if (segmenter) faces = plane::pair_faces(segmenter->segment(bgr), *face_classes, {});
-  const plane::LocateReport report = plane::locate_objects(
-      cal, bgr, options, detector ? &detections : nullptr, segmenter ? &faces.objects : nullptr);
+  const plane::LocateReport report =
+      !empty.empty() ? plane::locate_objects_against_background(cal, bgr, empty, options)
+                     : plane::locate_objects(cal, bgr, options, detector ? &detections : nullptr,
+                                             segmenter ? &faces.objects : nullptr);
   if (!report.ok()) {
     std::cerr << me << report.reason << ".\n";
     return kExitInput;
   }
-  std::printf("%zu object(s); plane mm, origin %s; pose %s; %.0f ms\n", report.objects.size(),
-              plane::origin_corner_name(cal.origin),
+  if (!report.note.empty()) std::printf("note: %s\n", report.note.c_str());
+  std::printf("%zu object(s) (%s); plane mm, origin %s; pose %s; %.0f ms\n", report.objects.size(),
+              report.object_finder.c_str(), plane::origin_corner_name(cal.origin),
               !report.pose_known                  ? "unknown"
               : report.pose_from_given_intrinsics ? "from given intrinsics"
                                                   : "estimated",
@@ -219,6 +239,9 @@ RunFn setup_locate(CLI::App& sub) {
   auto args = std::make_shared<LocateArgs>();
   sub.add_option("image", args->image, "Photo of the work plane with objects on it")->required();
   sub.add_option("--plane", args->plane_file, "Plane calibration from `camruler plane calibrate`");
+  sub.add_option("--background", args->background,
+                 "Photo of the same cell without the objects (same camera, same place): objects "
+                 "are found anywhere on the plane as what differs from it");
   sub.add_option("--board", args->board,
                  "Inner corners COLSxROWS: calibrate from this photo (board must be visible)");
   sub.add_option("--square", args->square_mm, "Square size in mm (with --board)");

@@ -103,8 +103,15 @@ cv::Rect board_rect_in_image(const PlaneCalibration& cal) {
   return cv::boundingRect(pts) & cv::Rect(0, 0, cal.image_size.width, cal.image_size.height);
 }
 
+double weak_level(const BoardDifferenceOptions& options, double background) {
+  return std::min(options.threshold,
+                  std::max(options.weak_threshold, options.weak_noise_factor * background));
+}
+
+}  // namespace
+
 // Largest connected part of a binary mask, holes filled; its outer contour (mask pixels).
-std::vector<cv::Point> largest_part(cv::Mat& mask) {
+std::vector<cv::Point> largest_filled_part(cv::Mat& mask) {
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
   mask.setTo(0);
@@ -118,7 +125,8 @@ std::vector<cv::Point> largest_part(cv::Mat& mask) {
 
 // Median ratio of the board pixels of `diff` (>= 0, not marked in `object`, at least gap_px
 // from it): this photo's noise level around the object; `fallback` when too few are left.
-double background_level(const cv::Mat& diff, const cv::Mat& object, int gap_px, double fallback) {
+double median_level_away_from(const cv::Mat& diff, const cv::Mat& object, int gap_px,
+                              double fallback) {
   cv::Mat near_object;
   cv::dilate(object, near_object,
              cv::getStructuringElement(cv::MORPH_RECT, {2 * gap_px + 1, 2 * gap_px + 1}));
@@ -135,7 +143,7 @@ double background_level(const cv::Mat& diff, const cv::Mat& object, int gap_px, 
 
 // Hysteresis (as in Canny): the connected parts of (diff > low) that contain a pixel of
 // `strong`. Isolated weak pixels are opened away first so that noise does not bridge objects.
-cv::Mat grow_into_weak(const cv::Mat& diff, const cv::Mat& strong, double low, int ring_px) {
+cv::Mat hysteresis_regions(const cv::Mat& diff, const cv::Mat& strong, double low, int ring_px) {
   cv::Mat weak = diff > low;
   cv::morphologyEx(weak, weak, cv::MORPH_OPEN,
                    cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3}));
@@ -163,13 +171,6 @@ cv::Mat grow_into_weak(const cv::Mat& diff, const cv::Mat& strong, double low, i
                    cv::getStructuringElement(cv::MORPH_ELLIPSE, {ring_px, ring_px}));
   return grown | strong;
 }
-
-double weak_level(const BoardDifferenceOptions& options, double background) {
-  return std::min(options.threshold,
-                  std::max(options.weak_threshold, options.weak_noise_factor * background));
-}
-
-}  // namespace
 
 cv::Vec3d BoardAppearance::dark_at(const cv::Point2d& p) const {
   return eval(dark, p);
@@ -424,11 +425,12 @@ FoundObject refine_object(const PlaneCalibration& cal, const BoardAppearance& mo
   const cv::Mat kernel7 = cv::getStructuringElement(cv::MORPH_ELLIPSE, {7, 7});
   cv::morphologyEx(mask, mask, cv::MORPH_OPEN, kernel3);
   if (options.weak_threshold < options.threshold) {
-    const double low = weak_level(options, background_level(diff, mask, 6, options.weak_threshold));
-    mask = grow_into_weak(diff, mask, low, 5);
+    const double low =
+        weak_level(options, median_level_away_from(diff, mask, 6, options.weak_threshold));
+    mask = hysteresis_regions(diff, mask, low, 5);
   }
   cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, kernel7);
-  std::vector<cv::Point> contour = largest_part(mask);
+  std::vector<cv::Point> contour = largest_filled_part(mask);
   if (contour.size() < 8) return object;
   const cv::Rect tight = cv::boundingRect(contour);
   object.box_in_image = tight + roi.tl();
@@ -490,8 +492,8 @@ BoardDifferenceReport find_objects_on_board(const PlaneCalibration& cal, const c
                    cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3}));
   if (options.weak_threshold < options.threshold) {
     const double low =
-        weak_level(options, background_level(coarse, mask, 3, options.weak_threshold));
-    mask = grow_into_weak(coarse, mask, low, 3);
+        weak_level(options, median_level_away_from(coarse, mask, 3, options.weak_threshold));
+    mask = hysteresis_regions(coarse, mask, low, 3);
   }
   cv::morphologyEx(mask, mask, cv::MORPH_CLOSE,
                    cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5}));

@@ -86,6 +86,23 @@ BoardDifferenceReport find_objects_on_board(const PlaneCalibration& calibration,
 
 // The object mask inside a given box (a detector's), by the same difference test: its largest
 // connected part. Empty mask when nothing differs there.
+// Mask steps shared by the object finders (board_difference, background_difference).
+
+// Largest connected part of a binary mask (CV_8U), holes filled, written back into `mask`; its
+// outer contour (mask pixels). Empty when the mask is empty.
+std::vector<cv::Point> largest_filled_part(cv::Mat& mask);
+
+// Median of the pixels of a difference map (CV_32F, >= 0 counted) not marked in `object` and at
+// least gap_px from it: the photo's noise level around an object; `fallback` when too few.
+double median_level_away_from(const cv::Mat& diff, const cv::Mat& object, int gap_px,
+                              double fallback);
+
+// Hysteresis (as in Canny's edge detector): `strong` (CV_8U) plus the connected parts of
+// (diff > low) that contain a strong pixel. Isolated weak pixels are opened away first so that
+// noise does not bridge objects, and only whole weak regions (opened with a ring_px disc) are
+// added, so that the thin weak ring blur leaves around every strong region does not move outlines.
+cv::Mat hysteresis_regions(const cv::Mat& diff, const cv::Mat& strong, double low, int ring_px);
+
 FoundObject object_in_box(const PlaneCalibration& calibration, const BoardAppearance& model,
                           const cv::Mat& bgr, const cv::Rect& box,
                           const BoardDifferenceOptions& options);

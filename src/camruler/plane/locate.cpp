@@ -120,14 +120,52 @@ std::optional<double> height_from_vertical(const PlaneCalibration& cal,
   return rhs.dot(lhs) / den;
 }
 
+namespace {
+
+// The steps after the object finding, per object: faces, Algorithms 1 and 2, the corrected
+// centre and the cuboid. `found_from[n]`: the detection object n came from, or null.
+void locate_found_objects(const PlaneCalibration& cal, const cv::Mat& bgr,
+                          const LocateOptions& options, const std::vector<FoundObject>& found,
+                          const std::vector<const detect::Detection*>& found_from,
+                          const std::vector<ModelFaces>* model_faces, LocateReport& report);
+
+LocateReport empty_report(const PlaneCalibration& cal) {
+  LocateReport report;
+  report.pose_known = cal.pose.has_value();
+  report.pose_from_given_intrinsics = cal.pose && cal.pose->from_given_intrinsics;
+  return report;
+}
+
+}  // namespace
+
+LocateReport locate_objects_against_background(const PlaneCalibration& cal, const cv::Mat& bgr,
+                                               const cv::Mat& empty, const LocateOptions& options) {
+  const auto t_start = Clock::now();
+  LocateReport report = empty_report(cal);
+  report.object_finder = "background-difference";
+  BackgroundDifferenceOptions finding = options.background;
+  finding.remove_shadows = finding.remove_shadows && options.finding.remove_shadows;
+  BackgroundDifferenceReport diff = find_objects_against_background(cal, bgr, empty, finding);
+  if (!diff.reason.empty()) {
+    report.reason = diff.reason;
+    return report;
+  }
+  if (diff.same_as_background)
+    report.note =
+        "the photo is the same as the background photo: nothing differs from the empty cell";
+  report.timings.find_ms = ms_since(t_start);
+  const std::vector<const detect::Detection*> found_from(diff.objects.size(), nullptr);
+  locate_found_objects(cal, bgr, options, diff.objects, found_from, nullptr, report);
+  report.timings.total_ms = ms_since(t_start);
+  return report;
+}
+
 LocateReport locate_objects(const PlaneCalibration& cal, const cv::Mat& bgr,
                             const LocateOptions& options,
                             const std::vector<detect::Detection>* detections,
                             const std::vector<ModelFaces>* model_faces) {
   const auto t_start = Clock::now();
-  LocateReport report;
-  report.pose_known = cal.pose.has_value();
-  report.pose_from_given_intrinsics = cal.pose && cal.pose->from_given_intrinsics;
+  LocateReport report = empty_report(cal);
   std::vector<FoundObject> found;
   std::vector<const detect::Detection*> found_from;
   auto t = Clock::now();
@@ -166,7 +204,18 @@ LocateReport locate_objects(const PlaneCalibration& cal, const cv::Mat& bgr,
     found_from.assign(found.size(), nullptr);
   }
   report.timings.find_ms = ms_since(t);
+  locate_found_objects(cal, bgr, options, found, found_from, model_faces, report);
+  report.timings.total_ms = ms_since(t_start);
+  return report;
+}
 
+namespace {
+
+void locate_found_objects(const PlaneCalibration& cal, const cv::Mat& bgr,
+                          const LocateOptions& options, const std::vector<FoundObject>& found,
+                          const std::vector<const detect::Detection*>& found_from,
+                          const std::vector<ModelFaces>* model_faces, LocateReport& report) {
+  auto t = Clock::now();
   for (size_t n = 0; n < found.size(); ++n) {
     const FoundObject& f = found[n];
     LocatedObject o;
@@ -295,8 +344,8 @@ LocateReport locate_objects(const PlaneCalibration& cal, const cv::Mat& bgr,
     o.reliable = o.warnings.empty();
     report.objects.push_back(std::move(o));
   }
-  report.timings.total_ms = ms_since(t_start);
-  return report;
 }
+
+}  // namespace
 
 }  // namespace camruler::plane

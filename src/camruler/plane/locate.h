@@ -10,6 +10,7 @@
 #pragma once
 
 #include "camruler/detect/detector.h"
+#include "camruler/plane/background_difference.h"
 #include "camruler/plane/board_calibration.h"
 #include "camruler/plane/board_difference.h"
 #include "camruler/plane/cuboid_fit.h"
@@ -35,7 +36,8 @@ namespace camruler::plane {
 enum class CorrectionAnchor { kTopFace, kSilhouetteHalf };
 
 struct LocateOptions {
-  BoardDifferenceOptions finding;
+  BoardDifferenceOptions finding;  // finding.remove_shadows also switches the background's off
+  BackgroundDifferenceOptions background;
   FaceSegmentationOptions faces;
   // Algorithm 2's number of candidate ends; 0: all of E_l. The paper's small neighbourhood
   // (e.g. 200) fails when Algorithm 1's nearest E_l point lies on a side's outer edge rather
@@ -92,7 +94,9 @@ struct LocateReport {
   std::vector<LocatedObject> objects;
   bool pose_known = false;
   bool pose_from_given_intrinsics = false;
-  std::string object_finder = "board-difference";  // or "detector"
+  // "board-difference", "background-difference", "detector" or "segmentation-model"
+  std::string object_finder = "board-difference";
+  std::string note;  // a sentence about the whole photo when there is one (e.g. nothing can differ)
   LocateTimings timings;
   bool ok() const { return reason.empty(); }
 };
@@ -104,6 +108,13 @@ LocateReport locate_objects(const PlaneCalibration& calibration, const cv::Mat& 
                             const LocateOptions& options,
                             const std::vector<detect::Detection>* detections = nullptr,
                             const std::vector<ModelFaces>* model_faces = nullptr);
+
+// Objects found as what differs from `empty`, a photo of the same cell without them taken by the
+// same fixed camera (background_difference.h): anywhere on the plane, on the board or off it;
+// then the same steps as locate_objects. The light may differ between the two photos.
+LocateReport locate_objects_against_background(const PlaneCalibration& calibration,
+                                               const cv::Mat& bgr, const cv::Mat& empty,
+                                               const LocateOptions& options);
 
 // Height (mm) of the point seen at `top_px` standing vertically above the plane point seen at
 // `bottom_px` (least squares along the vertical's image line); needs the pose.
