@@ -142,6 +142,7 @@
   // Forgets the previous photo and everything measured on it, so that nothing of it stays on
   // screen whatever happens to the new file.
   function forgetPhoto() {
+    state.requestSerial++;  // an answer still on its way is for the forgotten photo: dropped
     state.file = null;
     state.report = null;
     state.removed.clear();
