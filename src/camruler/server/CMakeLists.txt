@@ -23,7 +23,8 @@ target_sources(camruler_server PRIVATE ${web_assets_cpp})
 
 # Browser test of the web app in headless Chromium (web-tests/). It needs node, Debian's chromium
 # and `scripts/web-test-setup.sh` (npm ci of the pinned playwright-core); without them it is
-# registered anyway and reports itself skipped (exit 77) with what to install.
+# registered anyway and reports itself skipped (exit 77) with what to install. The real photos of
+# ../shared are used when it is there (those checks are reported skipped otherwise).
 if(CAMRULER_BUILD_TESTS)
   enable_testing()
   find_program(CAMRULER_NODE node)
@@ -34,6 +35,7 @@ if(CAMRULER_BUILD_TESTS)
              COMMAND ${CAMRULER_NODE} ${web_test_dir}/web_app.test.mjs
                      --camruler $<TARGET_FILE:camruler> --chromium ${CAMRULER_CHROMIUM}
                      --out ${PROJECT_BINARY_DIR}/test-output/web
+                     --shared ${PROJECT_SOURCE_DIR}/../shared
              WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
   else()
     message(STATUS "camruler web app browser test: node or chromium not found, the test will "
@@ -42,5 +44,6 @@ if(CAMRULER_BUILD_TESTS)
     add_test(NAME camruler_web_app_browser
              COMMAND sh -c "echo 'skipped: the browser test needs node and chromium (scripts/setup.sh, then scripts/web-test-setup.sh)'; exit 77")
   endif()
-  set_tests_properties(camruler_web_app_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  # Two screens and some thirty measurements: room for a machine busy with the other tests.
+  set_tests_properties(camruler_web_app_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()
