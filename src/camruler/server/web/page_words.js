@@ -126,6 +126,10 @@ window.camrulerPageWords = (() => {
                  hint: 'Choose a smaller photo (most phones have a lower-resolution setting).' };
       case 'busy':
         return { text: 'The server is busy with other photos.', hint: 'Press Measure again in a few seconds.' };
+      case 'request_timeout':
+        return { text: 'The photo took too long to reach the server.', hint: 'Check the connection (Wi-Fi), then press Measure.' };
+      case 'internal_error':
+        return { text: 'The server failed on this photo.', hint: 'Press Measure again; if it fails again, the server’s log says why.' };
       default:
         break;
     }
