@@ -207,6 +207,51 @@ Residuals residuals(const LightingChange& l, const ResidualNoise& noise, const c
 // kept (the board finder's one-light shadow). Grown into darkened pixels that do not
 // contradict and whose factors are those of the seeds nearby. A dark surface over a
 // textureless plane in the colour of its shadow is the case this cannot tell.
+// Chroma of a darkening: log factors less their mean (0 when the colour is kept).
+cv::Vec3f chroma(const cv::Vec3f& log_gain) {
+  const float m = (log_gain[0] + log_gain[1] + log_gain[2]) / 3;
+  return log_gain - cv::Vec3f(m, m, m);
+}
+
+// Where no texture tells: darkened pixels whose change of colour is that of the shadows seen
+// where texture does tell (sunlight and a blue sky give every shadow the same tint, two lamps
+// two tints: up to two clusters of the texture-following pixels' chromas).
+cv::Mat shadow_coloured(const Residuals& r, const cv::Mat& follows, const cv::Mat& candidates) {
+  std::vector<cv::Vec3f> seen;
+  const int n_follow = cv::countNonZero(follows);
+  cv::Mat out(r.z.size(), CV_8U, cv::Scalar(0));
+  if (n_follow < 200) return out;
+  const int step = std::max(1, n_follow / 4000);
+  int k = 0;
+  for (int y = 0; y < follows.rows; ++y) {
+    const uint8_t* f = follows.ptr<uint8_t>(y);
+    const cv::Vec3f* lg = r.log_gain.ptr<cv::Vec3f>(y);
+    for (int x = 0; x < follows.cols; ++x)
+      if (f[x] && k++ % step == 0) seen.push_back(chroma(lg[x]));
+  }
+  cv::Mat labels, centres;
+  cv::kmeans(cv::Mat(seen).reshape(1), 2, labels,
+             cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 20, 1e-3), 2,
+             cv::KMEANS_PP_CENTERS, centres);
+  std::vector<cv::Vec3f> tints;
+  for (int c = 0; c < 2; ++c)
+    if (cv::countNonZero(labels == c) > 0.2 * double(seen.size()))
+      tints.emplace_back(centres.at<float>(c, 0), centres.at<float>(c, 1), centres.at<float>(c, 2));
+  constexpr float kMaxTintStep = 0.08f;
+  for (int y = 0; y < out.rows; ++y) {
+    const uint8_t* cand = candidates.ptr<uint8_t>(y);
+    const cv::Vec3f* lg = r.log_gain.ptr<cv::Vec3f>(y);
+    uint8_t* o = out.ptr<uint8_t>(y);
+    for (int x = 0; x < out.cols; ++x) {
+      if (!cand[x]) continue;
+      const cv::Vec3f c = chroma(lg[x]);
+      for (const cv::Vec3f& t : tints)
+        if (cv::norm(c - t, cv::NORM_INF) < kMaxTintStep) o[x] = 255;
+    }
+  }
+  return out;
+}
+
 cv::Mat shadow_pixels(const Residuals& r, int window_px) {
   auto log_high_pass = [](const cv::Mat& y) {
     cv::Mat l, blurred;
@@ -240,7 +285,7 @@ cv::Mat shadow_pixels(const Residuals& r, int window_px) {
     }
   }
   const cv::Mat candidates = r.darkened & ~contradicts;
-  cv::Mat shadow = follows | (r.colour_kept & candidates);
+  cv::Mat shadow = follows | (r.colour_kept & candidates) | shadow_coloured(r, follows, candidates);
   // A shadow's factors are the share of the light that is left, much the same all over it;
   // another lamp's shadow has its own and is seeded by itself.
   const cv::Size reach(3 * window_px, 3 * window_px);
