@@ -30,6 +30,10 @@ if(CAMRULER_BUILD_TESTS)
   find_program(CAMRULER_NODE node)
   find_program(CAMRULER_CHROMIUM NAMES chromium chromium-browser)
   set(web_test_dir ${PROJECT_SOURCE_DIR}/web-tests)
+  # The page's own words for the server's codes and notes: node only, no browser.
+  if(CAMRULER_NODE)
+    add_test(NAME camruler_web_page_words COMMAND ${CAMRULER_NODE} ${web_test_dir}/page_words.test.mjs)
+  endif()
   if(CAMRULER_NODE AND CAMRULER_CHROMIUM)
     add_test(NAME camruler_web_app_browser
              COMMAND ${CAMRULER_NODE} ${web_test_dir}/web_app.test.mjs
