@@ -1,0 +1,47 @@
+// Whether a photo of the empty cell (the background that `locate --background` compares photos
+// with) was taken by the camera as calibrated: the same image size, and the board, where it is
+// still in view, at its calibrated corners within a few pixels. A camera or board that moved
+// since calibration makes every plane measurement wrong, so it is refused with a sentence.
+//
+//   const auto check = camruler::plane::check_background(empty_bgr, calibration, {});
+//   if (!check.matches) fail(check.reason);  // "the camera or the board moved since ..."
+//
+// How: the board is searched for in the whole photo (SB on the reduced copy, about a second on
+// a large image) and its extreme corners compared with the calibrated ones; where objects or
+// shadows hide it from the search, each calibrated corner is tested where the calibration put
+// it (the four squares around it alternate dark and light there; cornerSubPix then gives its
+// exact place), which costs about a millisecond. A board nowhere in view cannot be checked, and
+// the check says so. Without the search (search_whole_photo = false) only the corner test runs:
+// fast, but blind to a board moved by a whole number of squares.
+#pragma once
+
+#include "camruler/plane/board_calibration.h"
+
+#include <opencv2/core.hpp>
+
+#include <string>
+
+namespace camruler::plane {
+
+struct BackgroundCheckOptions {
+  double max_shift_px = 2.0;  // a corner further than this from its calibrated place moved
+  // Share of the corners seen at their calibrated place (dark and light squares around them)
+  // for the board to count as in view there; the rest may be hidden by objects or shadows.
+  double min_visible_share = 0.25;
+  double min_contrast_levels = 15;  // between the dark and light squares (0..255 grey levels)
+  bool search_whole_photo = true;   // look for the whole board first (see above)
+};
+
+struct BackgroundCheck {
+  bool matches = false;
+  std::string reason;  // why not, one sentence; or a note when the board could not be checked
+  bool board_checked = false;  // the board was seen, so its corners were compared
+  int corners_compared = 0;    // corners seen at (or found near) their calibrated place
+  double median_shift_px = 0;  // of those corners from their calibrated place
+  double max_shift_px = 0;
+};
+
+BackgroundCheck check_background(const cv::Mat& background_bgr, const PlaneCalibration& calibration,
+                                 const BackgroundCheckOptions& options = {});
+
+}  // namespace camruler::plane
