@@ -90,15 +90,21 @@ void run_pipeline(benchmark::State& state, int every, int workers, bool rect) {
     return;
   }
   auto& pipeline = std::get<camruler::stereo::StereoPipeline>(made);
-  long frames = 0, objects = 0;
-  for (auto _ : state) {
-    // One frame out per frame in, once the look-ahead is full.
+  // One frame out per frame in, once the look-ahead is full.
+  auto next_frame = [&](long& objects) {
     do {
       if (auto e = pipeline.push(pair().left, pair().right)) {
         state.SkipWithError(e->message.c_str());
-        return;
+        return false;
       }
     } while (!pipeline_ready(pipeline, objects));
+    return true;
+  };
+  long frames = 0, objects = 0, untimed = 0;
+  // The detectors are made at the first frame: that, and filling the look-ahead, is not timed.
+  if (!next_frame(untimed)) return;
+  for (auto _ : state) {
+    if (!next_frame(objects)) return;
     ++frames;
   }
   state.counters["fps"] = benchmark::Counter(double(frames), benchmark::Counter::kIsRate);

@@ -39,8 +39,8 @@ compare() {
   for side in before after; do
     local bin=$before
     [ $side = after ] && bin=$after
-    local out=$work/$name.$side.file
-    rm -f "$out"
+    local out=$work/$name.out  # the same name for both, since outputs may print it
+    rm -f "$out" "$work/$name.$side.file"
     local args=()
     local a
     for a in "$@"; do
@@ -49,7 +49,10 @@ compare() {
     done
     "${args[@]}" 2>"$work/$name.$side.stderr" | strip_timings >"$work/$name.$side.stdout"
     echo "exit ${PIPESTATUS[0]}" >>"$work/$name.$side.stdout"
-    [ -f "$out" ] && strip_timings <"$out" >>"$work/$name.$side.stdout"
+    if [ -f "$out" ]; then
+      strip_timings <"$out" >>"$work/$name.$side.stdout"
+      mv "$out" "$work/$name.$side.file"
+    fi
   done
   local lines
   lines=$(wc -l <"$work/$name.after.stdout")
