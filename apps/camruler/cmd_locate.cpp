@@ -160,14 +160,24 @@ int run_locate(const LocateArgs& a) {
   }
 
   cv::Mat empty;
-  if (!a.background.empty()) {
+  std::string background = a.background;
+  // The empty cell's photo kept with the calibration (`plane calibrate --keep-background`), when
+  // no other is given and no model finds the objects.
+  if (background.empty() && cal.background && a.model.empty() && a.seg_model.empty()) {
+    if (const std::string changed = io::verify_background_file(*cal.background); !changed.empty()) {
+      std::cerr << me << changed << "; calibrate again or give --background.\n";
+      return kExitInput;
+    }
+    background = cal.background->path;
+  }
+  if (!background.empty()) {
     if (!a.model.empty() || !a.seg_model.empty()) {
       std::cerr << me
                 << "--background finds the objects itself; give it without --model or "
                    "--seg-model.\n";
       return kExitUsage;
     }
-    auto loaded_empty = io::load_image(a.background);
+    auto loaded_empty = io::load_image(background);
     if (auto* e = std::get_if<io::LoadError>(&loaded_empty)) {
       std::cerr << me << "background photo: " << e->message << "\n";
       return kExitInput;

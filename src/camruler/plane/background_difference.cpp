@@ -378,6 +378,42 @@ FoundObject refine(const PlaneCalibration& cal, const LightingChange& l, const R
   return object;
 }
 
+// Share of the empty photo's strongest edges (the board's squares, the table's texture) that
+// the photo shows at the same place in nearly the same direction. A change of light scales
+// gradients and a shadow weakens them, neither turns them; objects hide a minority of them. A
+// camera that moved, or another cell, leaves a chance share.
+double edge_agreement(const cv::Mat& photo, const cv::Mat& empty, const cv::Mat& mask) {
+  auto gradients = [](const cv::Mat& bgr, cv::Mat& gx, cv::Mat& gy) {
+    cv::Mat grey;
+    cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+    cv::Sobel(grey, gx, CV_32F, 1, 0);
+    cv::Sobel(grey, gy, CV_32F, 0, 1);
+  };
+  cv::Mat px, py, ex, ey;
+  gradients(photo, px, py);
+  gradients(empty, ex, ey);
+  cv::Mat magnitude;
+  cv::magnitude(ex, ey, magnitude);
+  std::vector<float> strong;
+  for (int y = 0; y < magnitude.rows; y += 2)
+    for (int x = 0; x < magnitude.cols; x += 2)
+      if (mask.at<uint8_t>(y, x)) strong.push_back(magnitude.at<float>(y, x));
+  if (strong.size() < 100) return 1;
+  std::nth_element(strong.begin(), strong.begin() + long(strong.size() * 9 / 10), strong.end());
+  const float limit = std::max(40.0f, strong[strong.size() * 9 / 10]);
+  int n = 0, agree = 0;
+  for (int y = 0; y < magnitude.rows; ++y)
+    for (int x = 0; x < magnitude.cols; ++x) {
+      const float m = magnitude.at<float>(y, x);
+      if (m < limit || !mask.at<uint8_t>(y, x)) continue;
+      const cv::Vec2f e(ex.at<float>(y, x), ey.at<float>(y, x)),
+          p(px.at<float>(y, x), py.at<float>(y, x));
+      ++n;
+      agree += e.dot(p) > 0.8 * m * cv::norm(p) && cv::norm(p) > 0.2 * m;
+    }
+  return n < 50 ? 1 : double(agree) / n;
+}
+
 std::string size_text(cv::Size s) {
   return std::to_string(s.width) + "x" + std::to_string(s.height);
 }
@@ -521,6 +557,15 @@ BackgroundDifferenceReport find_objects_against_background(const PlaneCalibratio
                     std::to_string(share) +
                     "% of the plane looks alike under any smooth change of light): the camera "
                     "moved, or it is another cell";
+    return report;
+  }
+  constexpr double kMinEdgeAgreement = 0.3;
+  if (const double agree = edge_agreement(photo_small, empty_small, mask_small);
+      agree < kMinEdgeAgreement) {
+    report.reason = "the background photo does not show the same cell as the photo (only " +
+                    std::to_string(int(std::lround(100 * agree))) +
+                    "% of its edges are where the photo has them): the camera moved, or it is "
+                    "another cell";
     return report;
   }
   const LightingChange& l = *report.lighting;
