@@ -121,6 +121,30 @@ TEST(SheetFinding, PaperInDimLightUnderHeavyGrain) {
   EXPECT_GE(r.sheet->confidence, 0.6);
 }
 
+// A box lying across side 0-1 and over corner 1: only a short stub of that side shows, beside
+// corner 0. On a table nearly as light as the paper.
+cv::Mat photo_with_box_over_corner_1(const ImageQuad& truth) {
+  cv::Mat photo = textured_table(190, 4, 13);
+  fill(photo, {truth.begin(), truth.end()}, cv::Scalar(225, 226, 228));
+  const cv::Point2d along = (truth[1] - truth[0]) / cv::norm(truth[1] - truth[0]);
+  const cv::Point2d down(-along.y, along.x);
+  const cv::Point2d start = truth[0] + 0.12 * cv::norm(truth[1] - truth[0]) * along;
+  fill(photo,
+       {start - 90 * down, truth[1] + 120 * along - 90 * down, truth[1] + 120 * along + 160 * down,
+        start + 160 * down},
+       cv::Scalar(20, 90, 230));
+  add_noise(photo, 2, 14);
+  return photo;
+}
+
+TEST(SheetFinding, ASideUnderABoxIsCompletedFromItsStubAndTheThreeOthers) {
+  const ImageQuad truth = sheet_corners();
+  const SheetReport r = detect_sheet(photo_with_box_over_corner_1(truth), {});
+  ASSERT_TRUE(r.sheet) << r.reason;
+  EXPECT_LT(corner_error(*r.sheet, truth), 0.004 * quad_diagonal(truth));
+  EXPECT_GE(r.sheet->confidence, 0.6);
+}
+
 TEST(SheetFinding, TheSamePhotoGetsTheSameConfidenceAtHalfSize) {
   cv::Mat photo = textured_table(120, 8, 7, {0.8, 1.0, 1.2});
   const ImageQuad truth = sheet_corners();

@@ -11,6 +11,10 @@ double ramp(double x, double lo, double hi) {
   return std::clamp((x - lo) / (hi - lo), 0.0, 1.0);
 }
 
+// A quadrilateral with one side completed from the reference's shape (sheet_hidden_side.h) is
+// at most this sure: its hidden corner is where the model puts it, not where an edge was seen.
+constexpr double kCompletedSideTrust = 0.8;
+
 double gaussian(double x, double sigma) {
   return std::exp(-0.5 * (x / sigma) * (x / sigma));
 }
@@ -20,15 +24,22 @@ double gaussian(double x, double sigma) {
 SheetConfidenceTerms sheet_confidence(const QuadFit& fit, const RectangleInPerspective& shape) {
   SheetConfidenceTerms t;
   double support = 1, contrast_min = 1e9, contrast_max = 0, inside_min = 1e9, inside_max = 0;
+  double completion = 1;
   for (const SideSupport& s : fit.sides) {
-    // A side is known well from a third of its length if that third is spread along it.
-    support *= ramp(s.support(), 0.15, 0.45) * ramp(s.span, 0.35, 0.7);
+    if (s.completed_from_shape) {
+      // Its stub must be a clean edge; the side rests on the model, so it is trusted less.
+      support *= ramp(s.support(), 0.7, 0.9);
+      completion = kCompletedSideTrust;
+    } else {
+      // A side is known well from a third of its length if that third is spread along it.
+      support *= ramp(s.support(), 0.15, 0.45) * ramp(s.span, 0.35, 0.7);
+    }
     contrast_min = std::min(contrast_min, s.contrast);
     contrast_max = std::max(contrast_max, s.contrast);
     inside_min = std::min(inside_min, s.inside_luma);
     inside_max = std::max(inside_max, s.inside_luma);
   }
-  t.support = std::pow(support, 0.25) * ramp(fit.inlier_fraction, 0.3, 0.6);
+  t.support = std::pow(support, 0.25) * ramp(fit.inlier_fraction, 0.3, 0.6) * completion;
   double bow = 0;
   for (const SideSupport& s : fit.sides) bow = std::max(bow, s.bow_px);
   const double diagonal = quad_diagonal(fit.quad);

@@ -6,7 +6,9 @@
 // - support: each side is a straight edge over enough of its length and spread along it
 //   (fraction of sampled positions whose edge point lies on the fitted line, and the extent of
 //   those points along the side). Objects across a side or a covered corner lower it; a side that
-//   is table texture or an object's outline rarely keeps a clean line over the whole side.
+//   is table texture or an object's outline rarely keeps a clean line over the whole side. A side
+//   completed from the reference's shape (sheet_hidden_side.h) counts by its visible stub, and
+//   caps the term below 1.
 // - straightness: the RMS distance of the edge points to their line, in pixels (the edge's own
 //   sharpness, a fraction of a pixel for paper at any resolution; in proportion to the inlier band
 //   where the photo was smoothed against grain), and how far the sides bow

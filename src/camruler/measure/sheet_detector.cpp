@@ -1,6 +1,7 @@
 #include "camruler/measure/sheet_detector.h"
 
 #include "camruler/measure/sheet_confidence.h"
+#include "camruler/measure/sheet_hidden_side.h"
 #include "camruler/measure/sheet_line_candidates.h"
 #include "camruler/measure/sheet_noise.h"
 #include "camruler/measure/sheet_orientation.h"
@@ -69,18 +70,15 @@ struct Evaluated {
   double chroma = 0;  // interior_chroma
 };
 
-std::optional<SheetDetection> evaluate_candidate(const cv::Mat& gray, const cv::Mat& bgr,
-                                                 const QuadCandidate& c, const ReferenceSpec& ref,
-                                                 double coarse_px, double blur_sigma_px) {
-  auto fit = fit_quad_sides(gray, bgr, c.quad, std::max(6.0, 4.0 * coarse_px), blur_sigma_px);
-  if (!fit) return std::nullopt;
-  auto oriented = orient_sheet(fit->quad, ref.aspect(), gray.size());
+std::optional<SheetDetection> detection_from_fit(const QuadFit& fit, const ReferenceSpec& ref,
+                                                 const cv::Size& image_size) {
+  auto oriented = orient_sheet(fit.quad, ref.aspect(), image_size);
   if (!oriented) return std::nullopt;
   SheetDetection det;
   det.corners_in_image = oriented->corners;
   det.focal_px = oriented->focal_px;
-  det.edge_rms_px = fit->rms_px;
-  det.edge_inlier_fraction = fit->inlier_fraction;
+  det.edge_rms_px = fit.rms_px;
+  det.edge_inlier_fraction = fit.inlier_fraction;
   const ImageQuad sheet_mm{
       {{0, 0}, {ref.short_mm, 0}, {ref.short_mm, ref.long_mm}, {0, ref.long_mm}}};
   auto H = PlaneHomography::from_points(oriented->corners, sheet_mm);
@@ -88,10 +86,67 @@ std::optional<SheetDetection> evaluate_candidate(const cv::Mat& gray, const cv::
   det.sheet_from_image = *H;
   const cv::Point2d d = oriented->corners[3] - oriented->corners[0];
   det.landscape_in_image = std::abs(d.x) > std::abs(d.y);
-  const SheetConfidenceTerms terms = sheet_confidence(*fit, oriented->fit);
+  const SheetConfidenceTerms terms = sheet_confidence(fit, oriented->fit);
   det.confidence = std::clamp(terms.product(), 0.0, 1.0);
   det.confidence_terms = {terms.support, terms.straightness, terms.contrast, terms.shape, 1.0};
   return det;
+}
+
+// The sides of a fit that may be hidden under an object, to be completed from the other three
+// (sheet_hidden_side.h): every side when the fit failed; else, when it is not sure, the side of
+// least support and the one beyond which lies what differs most from the table beyond the others
+// (an object's edge taken for the side).
+std::vector<int> sides_to_complete(const std::optional<QuadFit>& fit, double confidence,
+                                   double gate) {
+  if (!fit) return {0, 1, 2, 3};
+  if (confidence >= gate) return {};
+  int weakest = 0, odd = 0;
+  double odd_distance = -1;
+  for (int k = 0; k < 4; ++k) {
+    if (fit->sides[k].support() < fit->sides[weakest].support()) weakest = k;
+    double nearest = 1e9;
+    for (int j = 0; j < 4; ++j)
+      if (j != k)
+        nearest = std::min(nearest, cv::norm(fit->sides[k].outside_chromaticity -
+                                             fit->sides[j].outside_chromaticity));
+    if (nearest > odd_distance) odd_distance = nearest, odd = k;
+  }
+  if (odd == weakest) return {weakest};
+  return {weakest, odd};
+}
+
+// What one coarse hypothesis gave: its four-side fit, and the detection from it.
+struct CandidateFit {
+  std::optional<QuadFit> fit;
+  std::optional<SheetDetection> det;
+};
+
+// Fits and scores one hypothesis.
+CandidateFit evaluate_candidate(const cv::Mat& gray, const cv::Mat& bgr, const QuadCandidate& c,
+                                const ReferenceSpec& ref, double search, double blur_sigma_px) {
+  CandidateFit out;
+  out.fit = fit_quad_sides(gray, bgr, c.quad, search, blur_sigma_px);
+  if (out.fit) out.det = detection_from_fit(*out.fit, ref, gray.size());
+  return out;
+}
+
+// The better of a hypothesis's detection and those with one of its sides completed as hidden
+// under an object (sheet_hidden_side.h).
+std::optional<SheetDetection> completed_candidate(const cv::Mat& gray, const cv::Mat& bgr,
+                                                  const QuadCandidate& c, const CandidateFit& cf,
+                                                  const ReferenceSpec& ref, double search,
+                                                  double blur_sigma_px, double gate) {
+  std::optional<SheetDetection> best = cf.det;
+  for (int k : sides_to_complete(cf.fit, cf.det ? cf.det->confidence : 0.0, gate)) {
+    auto three = fit_quad_sides_but_one(gray, bgr, c.quad, k, search, blur_sigma_px);
+    if (!three) continue;
+    auto full =
+        complete_hidden_side(gray, bgr, *three, k, ref.aspect(), gray.size(), blur_sigma_px);
+    if (!full) continue;
+    auto det = detection_from_fit(*full, ref, gray.size());
+    if (det && (!best || det->confidence > best->confidence)) best = det;
+  }
+  return best;
 }
 
 bool same_sheet(const SheetDetection& a, const SheetDetection& b) {
@@ -172,10 +227,23 @@ SheetReport detect_sheet(const cv::Mat& bgr, const SheetDetectorOptions& options
   gray = smooth_against_noise(gray, noise, 1.0);
   if (const double sigma = noise_blur_sigma(noise, scale); sigma > 0)
     cv::GaussianBlur(small, small, cv::Size(0, 0), sigma);
+  const std::vector<QuadCandidate> candidates = coarse_candidates(small, 1.0 / scale);
+  const double search = std::max(6.0, 4.0 / scale);
+  std::vector<CandidateFit> fits;
+  bool any_confident = false;
+  for (const QuadCandidate& c : candidates) {
+    fits.push_back(evaluate_candidate(gray, bgr, c, options.reference, search, blur_sigma));
+    any_confident |= fits.back().det && fits.back().det->confidence >= options.min_confidence;
+  }
+  // Only when no hypothesis is sure: a side may be under an object (the completion costs more
+  // than the fit, and a sheet in plain view needs none).
+  if (!any_confident)
+    for (size_t i = 0; i < candidates.size(); ++i)
+      fits[i].det = completed_candidate(gray, bgr, candidates[i], fits[i], options.reference,
+                                        search, blur_sigma, options.min_confidence);
   std::vector<Evaluated> evaluated;
-  for (const QuadCandidate& c : coarse_candidates(small, 1.0 / scale))
-    if (auto det = evaluate_candidate(gray, bgr, c, options.reference, 1.0 / scale, blur_sigma))
-      evaluated.push_back({*det, interior_chroma(bgr, det->corners_in_image)});
+  for (const CandidateFit& f : fits)
+    if (f.det) evaluated.push_back({*f.det, interior_chroma(bgr, f.det->corners_in_image)});
   resolve_rivals(evaluated);
   // Distinct sheets: hypotheses that do not overlap a better one.
   std::vector<const SheetDetection*> found;

@@ -146,8 +146,9 @@ std::optional<SideSupport> fit_side(const cv::Mat& gray, const cv::Point2d& a, c
   return s;
 }
 
+// `skipped`: a side (0-3) left as it is in `quad`, with no support, or -1 for none.
 std::optional<QuadFit> fit_once(const cv::Mat& gray, const ImageQuad& quad, double search,
-                                const EdgeCriteria& criteria) {
+                                const EdgeCriteria& criteria, int skipped = -1) {
   QuadFit fit;
   const cv::Point2d centre = quad_centre(quad);
   for (int i = 0; i < 4; ++i) {
@@ -157,6 +158,11 @@ std::optional<QuadFit> fit_once(const cv::Mat& gray, const ImageQuad& quad, doub
     const cv::Point2d d = (b - a) / len;
     cv::Point2d normal(d.y, -d.x);
     if (normal.dot((a + b) * 0.5 - centre) < 0) normal = -normal;
+    if (i == skipped) {
+      fit.sides[i].line = Line2d{a, d};
+      fit.sides[i].samples = 1;
+      continue;
+    }
     auto side = fit_side(gray, a, b, normal, search, criteria);
     // Under strong fall-off (flash, vignetting) a bright-region outline follows an
     // iso-brightness line inside the paper rather than its edge: search much wider outwards,
@@ -221,6 +227,38 @@ void add_outside_colour(const cv::Mat& bgr, double offset, int half_box, QuadFit
   }
 }
 
+EdgeCriteria criteria_for_blur(double blur_sigma_px) {
+  // A step's peak slope falls with the width of its blur: the lens's own (about a pixel) combined
+  // with the smoothing.
+  EdgeCriteria criteria;
+  criteria.min_step = kMinStep / std::sqrt(1.0 + blur_sigma_px * blur_sigma_px);
+  criteria.level_offset_px = 2.0 + 1.5 * blur_sigma_px;
+  // Residual grain moves each smoothed edge point more than a pixel; the line through many of
+  // them is still accurate.
+  criteria.inlier_px = 1.0 + 0.25 * blur_sigma_px;
+  return criteria;
+}
+
+std::optional<QuadFit> fit_sides(const cv::Mat& gray, const cv::Mat& bgr, const ImageQuad& coarse,
+                                 double search_px, double blur_sigma_px, int skipped) {
+  CV_Assert(gray.type() == CV_32FC1 && bgr.type() == CV_8UC3 && gray.size() == bgr.size());
+  const EdgeCriteria criteria = criteria_for_blur(blur_sigma_px);
+  // Two passes: a wide search from the coarse outline, then a narrow one around the first fit
+  // (whose sides are then sampled between the refined corners).
+  auto first = fit_once(gray, coarse, std::max(search_px, 2.0 * criteria.level_offset_px), criteria,
+                        skipped);
+  if (!first || !quad_is_convex(first->quad) || quad_signed_area(first->quad) <= 0)
+    return std::nullopt;
+  auto second =
+      fit_once(gray, first->quad, std::max(3.0, criteria.level_offset_px + 1), criteria, skipped);
+  QuadFit& fit = second && quad_is_convex(second->quad) && quad_signed_area(second->quad) > 0
+                     ? *second
+                     : *first;
+  measure_outside_colour(bgr, blur_sigma_px, fit);
+  fit.inlier_band_px = criteria.inlier_px;
+  return fit;
+}
+
 }  // namespace
 
 cv::Mat luma_image(const cv::Mat& bgr) {
@@ -233,30 +271,30 @@ cv::Mat luma_image(const cv::Mat& bgr) {
 std::optional<QuadFit> fit_quad_sides(const cv::Mat& gray, const cv::Mat& bgr,
                                       const ImageQuad& coarse, double search_px,
                                       double blur_sigma_px) {
-  CV_Assert(gray.type() == CV_32FC1 && bgr.type() == CV_8UC3 && gray.size() == bgr.size());
-  // A step's peak slope falls with the width of its blur: the lens's own (about a pixel) combined
-  // with the smoothing.
-  EdgeCriteria criteria;
-  criteria.min_step = kMinStep / std::sqrt(1.0 + blur_sigma_px * blur_sigma_px);
-  criteria.level_offset_px = 2.0 + 1.5 * blur_sigma_px;
-  // Residual grain moves each smoothed edge point more than a pixel; the line through many of
-  // them is still accurate.
-  criteria.inlier_px = 1.0 + 0.25 * blur_sigma_px;
-  // Two passes: a wide search from the coarse outline, then a narrow one around the first fit
-  // (whose sides are then sampled between the refined corners).
-  auto first =
-      fit_once(gray, coarse, std::max(search_px, 2.0 * criteria.level_offset_px), criteria);
-  if (!first || !quad_is_convex(first->quad) || quad_signed_area(first->quad) <= 0)
-    return std::nullopt;
-  auto second = fit_once(gray, first->quad, std::max(3.0, criteria.level_offset_px + 1), criteria);
-  QuadFit& fit = second && quad_is_convex(second->quad) && quad_signed_area(second->quad) > 0
-                     ? *second
-                     : *first;
+  return fit_sides(gray, bgr, coarse, search_px, blur_sigma_px, -1);
+}
+
+std::optional<QuadFit> fit_quad_sides_but_one(const cv::Mat& gray, const cv::Mat& bgr,
+                                              const ImageQuad& coarse, int hidden_side,
+                                              double search_px, double blur_sigma_px) {
+  CV_Assert(hidden_side >= 0 && hidden_side < 4);
+  return fit_sides(gray, bgr, coarse, search_px, blur_sigma_px, hidden_side);
+}
+
+void measure_outside_colour(const cv::Mat& bgr, double blur_sigma_px, QuadFit& fit) {
   // Read clear of the edge's blur, over squares as wide as the smoothing against noise.
   const int half_box = int(std::lround(blur_sigma_px / 2));
   add_outside_colour(bgr, 4.0 + half_box + blur_sigma_px, half_box, fit);
-  fit.inlier_band_px = criteria.inlier_px;
-  return fit;
+}
+
+std::optional<EdgeSample> paper_edge_near(const cv::Mat& gray, const cv::Point2d& p,
+                                          const cv::Point2d& outward, double search_px,
+                                          double blur_sigma_px) {
+  const EdgeCriteria criteria = criteria_for_blur(blur_sigma_px);
+  auto e = edge_across(gray, p, outward, std::max(search_px, criteria.level_offset_px + 1.0), 1.0,
+                       criteria);
+  if (!e) return std::nullopt;
+  return EdgeSample{e->point, e->inside, e->outside};
 }
 
 }  // namespace camruler::measure

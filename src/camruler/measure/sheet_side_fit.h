@@ -35,6 +35,9 @@ struct SideSupport {
   // edge has the object beyond it, not the table.
   cv::Vec3d outside_chromaticity{1.0 / 3, 1.0 / 3, 1.0 / 3};
   std::vector<cv::Point2d> inlier_points;  // the sub-pixel edge points on the line
+  // The side is mostly hidden and was completed from the other three and the reference's shape
+  // (sheet_hidden_side.h): the support is that of its visible stub beside a corner.
+  bool completed_from_shape = false;
   double support() const { return samples > 0 ? double(inliers) / samples : 0.0; }
 };
 
@@ -60,5 +63,25 @@ cv::Mat luma_image(const cv::Mat& bgr);
 std::optional<QuadFit> fit_quad_sides(const cv::Mat& gray, const cv::Mat& bgr,
                                       const ImageQuad& coarse, double search_px,
                                       double blur_sigma_px = 0);
+
+// As fit_quad_sides, with side `hidden_side` (0-3: from corner i to corner i+1 of `coarse`) left
+// as it is in `coarse` with no support: for a sheet whose one side is mostly under an object
+// (sheet_hidden_side.h completes it).
+std::optional<QuadFit> fit_quad_sides_but_one(const cv::Mat& gray, const cv::Mat& bgr,
+                                              const ImageQuad& coarse, int hidden_side,
+                                              double search_px, double blur_sigma_px = 0);
+
+// Sets each side's outside_chromaticity from the colour beyond and within its inlier points.
+void measure_outside_colour(const cv::Mat& bgr, double blur_sigma_px, QuadFit& fit);
+
+// The paper's edge (brighter on the inside) across the line through `p` along `outward`, within
+// `search_px` of p, with the levels either side; nullopt where there is no such step.
+struct EdgeSample {
+  cv::Point2d point;
+  double inside = 0, outside = 0;  // luma a little inside and outside the edge
+};
+std::optional<EdgeSample> paper_edge_near(const cv::Mat& gray, const cv::Point2d& p,
+                                          const cv::Point2d& outward, double search_px,
+                                          double blur_sigma_px = 0);
 
 }  // namespace camruler::measure
