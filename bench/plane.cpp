@@ -1,8 +1,9 @@
-// Work-plane localization speed (issue 6): M-Calib's correction step (Algorithms 1 and 2) per
-// object, the whole `locate` on a 2592x1944 photo (the paper's camera), and the board finders.
+// Work-plane localization speed: M-Calib's correction step (Algorithms 1 and 2) per object, the
+// whole `locate` on a 2592x1944 photo (the paper's camera), on the board and against the empty
+// cell's photo (boxes beside the board), and the board finders.
 // Scenes are generated (synth/workplane_scene.h) once: boxes 10-60 mm tall, 15-40 degrees tilt.
 //
-//   camruler_bench_plane [--benchmark_filter=Correction|Locate|Board]
+//   camruler_bench_plane [--benchmark_filter=Correction|Locate|AgainstBackground|Board]
 //
 // Counters: objects per image, E_u and E_l sizes, and the pose-corrected and cuboid errors (mm)
 // of the benchmarked scene, so that speed is never read without accuracy.
@@ -138,6 +139,85 @@ void BM_Locate(benchmark::State& state) {
   state.counters["cuboid_err_mm"] = f.cuboid_err;
 }
 BENCHMARK(BM_Locate)->Args({1600, 1200})->Args({2592, 1944})->Unit(benchmark::kMillisecond);
+
+// Boxes beside the board, found against the empty cell's photo taken under other light (10%
+// brighter, warmer): background_difference.h, then the same steps.
+struct BesideFixture {
+  plane::PlaneCalibration cal;
+  cv::Mat scene, background;
+  size_t truths = 0, found = 0;
+  double pose_err = 0, cuboid_err = 0;
+};
+
+const BesideFixture& beside_fixture() {
+  static const BesideFixture fixture = [] {
+    BesideFixture f;
+    synth::RandomWorkplaneOptions o;
+    o.width = 2592, o.height = 1944, o.f_px = 1500.0 * 2592 / 1600;
+    o.min_boxes = 3, o.max_boxes = 3;
+    o.beside_board = true;
+    const synth::WorkplaneSceneSpec spec = synth::random_workplane_scene(o, 5);
+    const synth::WorkplaneScene empty = synth::render_workplane(spec, false);
+    const synth::WorkplaneScene scene = synth::render_workplane(spec, true);
+    f.scene = scene.bgr;
+    std::vector<cv::Mat> channels;
+    cv::split(empty.bgr, channels);
+    for (int c = 0; c < 3; ++c)
+      channels[size_t(c)].convertTo(channels[size_t(c)], CV_8U, 1.05 + 0.05 * c);
+    cv::merge(channels, f.background);
+    plane::BoardCalibrationOptions co;
+    co.intrinsics = plane::CameraIntrinsics{empty.intrinsics, {}, empty.bgr.size()};
+    const plane::BoardSpec board{spec.board_squares_x - 1, spec.board_squares_y - 1,
+                                 spec.square_mm};
+    f.cal = *plane::calibrate_board(empty.bgr, board, co).calibration;
+    const plane::LocateReport report =
+        plane::locate_objects_against_background(f.cal, f.scene, f.background, {});
+    const plane::BoardFrame frame = plane::board_frame_from_grid(empty.grid_corners_in_image, board,
+                                                                 f.cal.origin, f.cal.x_clockwise);
+    f.truths = scene.boxes.size();
+    for (const auto& truth : scene.boxes) {
+      const cv::Vec2d q =
+          frame.plane_from_grid * cv::Vec3d(truth.box.center_in_board.x / board.square_mm - 1,
+                                            truth.box.center_in_board.y / board.square_mm - 1, 1);
+      const cv::Point2d want(q[0], q[1]);
+      for (const auto& ob : report.objects)
+        if (ob.cuboid && ob.corrected_pose_center_mm &&
+            cv::norm(ob.cuboid->center_in_plane - want) < 40) {
+          f.pose_err += cv::norm(*ob.corrected_pose_center_mm - want);
+          f.cuboid_err += cv::norm(ob.cuboid->center_in_plane - want);
+          ++f.found;
+          break;
+        }
+    }
+    if (f.found) f.pose_err /= double(f.found), f.cuboid_err /= double(f.found);
+    return f;
+  }();
+  return fixture;
+}
+
+void BM_LocateAgainstBackground(benchmark::State& state) {
+  const BesideFixture& f = beside_fixture();
+  plane::LocateTimings sum;
+  size_t objects = 0;
+  for (auto _ : state) {
+    const plane::LocateReport r =
+        plane::locate_objects_against_background(f.cal, f.scene, f.background, {});
+    sum.find_ms += r.timings.find_ms, sum.segment_ms += r.timings.segment_ms;
+    sum.correct_ms += r.timings.correct_ms, sum.cuboid_ms += r.timings.cuboid_ms;
+    objects = r.objects.size();
+    benchmark::DoNotOptimize(r);
+  }
+  const double n = double(state.iterations());
+  state.counters["boxes"] = double(f.truths);
+  state.counters["objects"] = double(objects);
+  state.counters["find_ms"] = sum.find_ms / n;
+  state.counters["segment_ms"] = sum.segment_ms / n;
+  state.counters["correct_ms"] = sum.correct_ms / n;
+  state.counters["cuboid_ms"] = sum.cuboid_ms / n;
+  state.counters["pose_err_mm"] = f.pose_err;
+  state.counters["cuboid_err_mm"] = f.cuboid_err;
+}
+BENCHMARK(BM_LocateAgainstBackground)->Unit(benchmark::kMillisecond);
 
 void BM_BoardCalibration(benchmark::State& state) {
   const Fixture& f = fixture(2592, 1944);

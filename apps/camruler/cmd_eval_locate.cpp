@@ -19,6 +19,7 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <random>
 #include <sstream>
 
 #include <cmath>
@@ -47,6 +48,9 @@ struct EvalLocateArgs {
   std::string finder = "sb";
   bool quiet = false;
   std::string dump;
+  bool background = false;       // locate against the empty photo (background_difference)
+  bool beside = false;           // boxes on the table beside the board (implies background)
+  bool light_change = false;     // the empty photo under other light (exposure, colour, gradient)
   std::string dataset;           // plane_dev-format folder: NNNN.jpg, NNNN_empty.jpg, NNNN.json
   bool no_background = false;    // with --dataset: the board finder instead of the empty photo
   bool true_intrinsics = false;  // with --dataset: the renderer's K instead of the board's estimate
@@ -211,6 +215,7 @@ void print_row_header() {
 }
 
 int run_eval_locate_dataset(const EvalLocateArgs& a, const plane::LocateOptions& options);
+cv::Mat empty_under_other_light(const synth::WorkplaneSceneSpec& spec, uint64_t seed);
 
 int run_eval_locate(const EvalLocateArgs& a) {
   int w = 0, h = 0;
@@ -246,6 +251,7 @@ int run_eval_locate(const EvalLocateArgs& a) {
   scene_options.min_height_mm = a.height_min, scene_options.max_height_mm = a.height_max;
   scene_options.max_boxes = a.boxes_max;
   scene_options.cast_shadows = a.shadows;
+  scene_options.beside_board = a.beside;
   plane::LocateOptions locate_options;
   locate_options.k = a.k;
   locate_options.height_from_edges = a.height == "edges";
@@ -263,6 +269,7 @@ int run_eval_locate(const EvalLocateArgs& a) {
     const synth::WorkplaneScene scene = synth::render_workplane(spec, true);
     const plane::BoardSpec board{spec.board_squares_x - 1, spec.board_squares_y - 1,
                                  spec.square_mm};
+    const cv::Mat background = a.light_change ? empty_under_other_light(spec, seed) : empty.bgr;
     plane::BoardCalibrationOptions cal_options;
     cal_options.finder = *finder;
     if (!a.no_intrinsics)
@@ -281,7 +288,10 @@ int run_eval_locate(const EvalLocateArgs& a) {
                           cv::Vec3d(world.x / spec.square_mm - 1, world.y / spec.square_mm - 1, 1);
       return cv::Point2d(q[0], q[1]);
     };
-    const plane::LocateReport report = plane::locate_objects(c, scene.bgr, locate_options);
+    const plane::LocateReport report =
+        a.background || a.beside
+            ? plane::locate_objects_against_background(c, scene.bgr, background, locate_options)
+            : plane::locate_objects(c, scene.bgr, locate_options);
     if (!a.dump.empty()) {
       cv::imwrite(a.dump + "/scene_" + std::to_string(i) + ".png", scene.bgr);
       cv::imwrite(a.dump + "/empty_" + std::to_string(i) + ".png", empty.bgr);
@@ -297,7 +307,7 @@ int run_eval_locate(const EvalLocateArgs& a) {
     std::vector<TrueBox> truths;
     for (const auto& t : scene.boxes)
       truths.push_back({to_plane(t.box.center_in_board), t.box.length_mm, t.box.width_mm,
-                        t.box.height_mm, true});
+                        t.box.height_mm, !a.beside});
     scores.add_scene(std::to_string(i), report, truths, scene.tilt_deg, a.quiet);
   }
   scores.print(a);
@@ -322,6 +332,26 @@ cv::Matx33d matx33(const nlohmann::json& j) {
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) m(r, c) = j.at(size_t(r)).at(size_t(c)).get<double>();
   return m;
+}
+
+// The empty cell rendered under other light than the photo with the boxes: another gradient
+// and ambient share, then another exposure and white balance (a lamp, daylight, auto exposure).
+cv::Mat empty_under_other_light(const synth::WorkplaneSceneSpec& spec, uint64_t seed) {
+  std::mt19937_64 rng(seed * 31 + 7);
+  auto uni = [&](double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
+  synth::WorkplaneSceneSpec other = spec;
+  other.light_gradient = uni(-0.25, 0.25);
+  other.ambient = std::clamp(spec.ambient * uni(0.8, 1.2), 0.3, 0.8);
+  other.seed = seed + 1000003;  // its own sensor noise
+  cv::Mat bgr = synth::render_workplane(other, false).bgr;
+  const double exposure = uni(0.75, 1.25);
+  std::vector<cv::Mat> channels;
+  cv::split(bgr, channels);
+  for (cv::Mat& c : channels) c.convertTo(c, CV_8U, exposure * uni(0.92, 1.08), uni(-4, 4));
+  cv::merge(channels, bgr);
+  return bgr;
 }
 
 int run_eval_locate_dataset(const EvalLocateArgs& a, const plane::LocateOptions& options) {
@@ -445,6 +475,12 @@ RunFn setup_eval_locate(CLI::App& sub) {
   sub.add_option("--finder", args->finder, "Board finder: sb (default), classic or hough");
   sub.add_flag("--quiet", args->quiet, "Only the summary table");
   sub.add_option("--dump", args->dump, "Write each scene and its annotation into this folder");
+  sub.add_flag("--background", args->background,
+               "Locate against the empty photo (objects found as what differs from it)");
+  sub.add_flag("--beside", args->beside,
+               "Boxes on the table beside the board, located against the empty photo");
+  sub.add_flag("--light-change", args->light_change,
+               "The empty photo under other light (gradient, ambient, exposure, white balance)");
   sub.add_option("--dataset", args->dataset,
                  "Score a folder of cells (NNNN.jpg, NNNN_empty.jpg, NNNN.json synth-gt/1) "
                  "instead of generated scenes: each calibrated on its empty photo and located "

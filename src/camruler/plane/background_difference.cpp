@@ -47,7 +47,8 @@ cv::Mat plane_mask_in(const PlaneCalibration& cal, const MapGeometry& g, cv::Siz
         if (ok) {
           const double x = (h(0, 0) * p.x + h(0, 1) * p.y + h(0, 2)) / w;
           const double y = (h(1, 0) * p.x + h(1, 1) * p.y + h(1, 2)) / w;
-          ok = std::hypot(x - centre_mm.x, y - centre_mm.y) <= max_distance_mm;
+          const double dx = x - centre_mm.x, dy = y - centre_mm.y;
+          ok = dx * dx + dy * dy <= max_distance_mm * max_distance_mm;
         }
         m[u] = ok ? 255 : 0;
       }
@@ -449,7 +450,7 @@ std::optional<LightingChange> fit_lighting(const cv::Mat& photo, const cv::Mat& 
     cv::Vec3d b, a;
   };
   std::vector<Sample> samples;
-  const int step = std::max(1, int(std::sqrt(double(photo.total()) / 40000.0)));
+  const int step = std::max(1, int(std::sqrt(double(photo.total()) / 15000.0)));
   for_each_sample(photo, empty, mask, step,
                   [&](int u, int v, const cv::Vec3b& a, const cv::Vec3b& b) {
                     for (int c = 0; c < 3; ++c)
@@ -465,7 +466,7 @@ std::optional<LightingChange> fit_lighting(const cv::Mat& photo, const cv::Mat& 
   l.image_size = full_size;
   for (int c = 0; c < 3; ++c) l.gain(c, 0) = 1;
   std::vector<uint8_t> use(samples.size(), 1);
-  for (int iter = 0; iter < 6; ++iter) {
+  for (int iter = 0; iter < 5; ++iter) {
     // Residuals of the current fit; inliers within 3 robust sigmas per channel (the first
     // round, from the identity, keeps everything but gross outliers).
     std::vector<float> res[3];
@@ -570,7 +571,7 @@ BackgroundDifferenceReport find_objects_against_background(const PlaneCalibratio
   }
   const LightingChange& l = *report.lighting;
   LevelSamples samples;
-  residual_samples(l, photo_small, empty_small, mask_small, coarse, 2, samples);
+  residual_samples(l, photo_small, empty_small, mask_small, coarse, 3, samples);
   const ResidualNoise noise_small = noise_from(samples);
   const cv::Mat diff =
       difference_map(l, noise_small, photo_small, empty_small, mask_small, coarse, o, 9);
@@ -595,11 +596,12 @@ BackgroundDifferenceReport find_objects_against_background(const PlaneCalibratio
   // Full-resolution noise, from a sparse sample of the whole plane.
   for (auto& channel : samples)
     for (auto& bin : channel) bin.clear();
-  // Every fifth pixel each way, unaveraged (INTER_NEAREST), where g.full() points within 2 px.
-  const MapGeometry sparse{cv::Rect({0, 0}, bgr.size()), 0.2};
+  // Every seventh pixel each way, unaveraged (INTER_NEAREST), where g.full() points within 3 px.
+  constexpr double kSparse = 1.0 / 7;
+  const MapGeometry sparse{cv::Rect({0, 0}, bgr.size()), kSparse};
   cv::Mat photo_sparse, empty_sparse;
-  cv::resize(bgr, photo_sparse, cv::Size(), 0.2, 0.2, cv::INTER_NEAREST);
-  cv::resize(empty, empty_sparse, cv::Size(), 0.2, 0.2, cv::INTER_NEAREST);
+  cv::resize(bgr, photo_sparse, cv::Size(), kSparse, kSparse, cv::INTER_NEAREST);
+  cv::resize(empty, empty_sparse, cv::Size(), kSparse, kSparse, cv::INTER_NEAREST);
   const cv::Mat mask_sparse =
       plane_mask_in(cal, sparse, photo_sparse.size(), o.max_distance_from_board_mm);
   residual_samples(l, photo_sparse, empty_sparse, mask_sparse, sparse, 1, samples);

@@ -242,6 +242,10 @@ WorkplaneSceneSpec random_workplane_scene(const RandomWorkplaneOptions& o, uint6
       }
     if (inside) break;
   }
+  if (o.beside_board) {
+    distance *= 1.7;
+    spec.camera = look_at_board(target + dir * distance, target, roll, o.f_px, o.width, o.height);
+  }
   const double el = uni(55, 75) * CV_PI / 180, az = uni(0, 2 * CV_PI);
   spec.light_dir_in_board = {std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
                              std::sin(el)};
@@ -267,7 +271,9 @@ WorkplaneSceneSpec random_workplane_scene(const RandomWorkplaneOptions& o, uint6
     box.width_mm = uni(o.min_side_mm, box.length_mm);
     box.height_mm = uni(o.min_height_mm, o.max_height_mm);
     box.yaw_rad = uni(0, CV_PI);
-    box.center_in_board = {uni(0.15 * sx, 0.85 * sx), uni(0.15 * sy, 0.85 * sy)};
+    box.center_in_board = o.beside_board
+                              ? cv::Point2d(uni(-0.7 * sx, 1.7 * sx), uni(-0.7 * sy, 1.7 * sy))
+                              : cv::Point2d(uni(0.15 * sx, 0.85 * sx), uni(0.15 * sy, 0.85 * sy));
     box.bgr = palette[size_t(uni(0, 6.999))] * uni(0.85, 1.15);
     std::vector<cv::Point2f> hull = box_hull_in_image(spec.camera, box);
     if (hull.empty()) continue;
@@ -277,6 +283,19 @@ WorkplaneSceneSpec random_workplane_scene(const RandomWorkplaneOptions& o, uint6
     bool ok = std::all_of(on_board.begin(), on_board.end(), [&](const cv::Point2f& p) {
       return p.x > m && p.y > m && p.x < sx - m && p.y < sy - m;
     });
+    if (o.beside_board) {
+      // Whole image in view with a margin; footprint clear of the printed board by 10 mm.
+      const double pad = spec.margin_mm + 10;
+      const cv::Rect2d paper(-pad, -pad, sx + 2 * pad, sy + 2 * pad);
+      ok = std::all_of(hull.begin(), hull.end(), [&](const cv::Point2f& p) {
+        return p.x > 20 && p.y > 20 && p.x < o.width - 21 && p.y < o.height - 21;
+      });
+      for (const cv::Point3d& c : box_corners_in_board(box)) ok = ok && !paper.contains({c.x, c.y});
+      const cv::Rect2d footprint(box.center_in_board.x - box.length_mm,
+                                 box.center_in_board.y - box.length_mm, 2 * box.length_mm,
+                                 2 * box.length_mm);
+      ok = ok && (footprint & paper).area() <= 0;
+    }
     // Footprints apart, and images apart by 15 px (inflate about the centroid).
     auto inflate = [](std::vector<cv::Point2f> h, float px) {
       cv::Point2f c(0, 0);

@@ -91,10 +91,13 @@ struct RandomWorkplaneOptions {
   double square_mm = 25;
   bool cast_shadows = false;
   double noise_sigma = 2.0;
+  // Boxes on the table beside the board instead of on its squares (a robot cell whose parts lie
+  // around the board); the camera stands further back so that the table around it is in view.
+  bool beside_board = false;
 };
 
-// A random valid scene: whole board in view, boxes on the board, their images apart and inside
-// the board's image.
+// A random valid scene: whole board in view, boxes on the board (or beside it), their images
+// apart and inside the board's image (or the image).
 WorkplaneSceneSpec random_workplane_scene(const RandomWorkplaneOptions& options, uint64_t seed);
 
 // The eight corners of a box (bottom 0..3 then top 4..7, counter-clockwise seen from above).
