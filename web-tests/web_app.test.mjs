@@ -384,7 +384,9 @@ try {
   });
   check('CSV download has the table\'s objects and figures', csvOk, `${csvRows.length} rows, ${download.suggestedFilename()}`);
   const figureColumns = header.map((h, i) => [h, i]).filter(([h]) => /_mm2?$/.test(h));
-  const longDecimals = csvRows.flatMap((cells) => figureColumns.map(([h, i]) => cells[i]).filter((v) => !/^-?\d+(\.\d)?$/.test(v)));
+  // A flat object has no 3D size: its solid_* cells are empty.
+  const longDecimals = csvRows.flatMap((cells) => figureColumns.map(([h, i]) => cells[i])
+    .filter((v, k) => !(v === '' && figureColumns[k][0].startsWith('solid_')) && !/^-?\d+(\.\d)?$/.test(v)));
   check('[10] CSV figures are rounded as shown (one decimal in mm)', figureColumns.length >= 10 && longDecimals.length === 0,
         longDecimals.slice(0, 5).join(' ') || `${figureColumns.length} figure columns`);
   check('[10] CSV class column is empty without a detector', col('class') > 0 && csvRows.every((c) => c[col('class')] === ''));
@@ -493,6 +495,23 @@ try {
           /More options → Height/.test(boxNotes) && !/--object-height/.test(boxNotes) && boxReport.notes.some((n) => /--object-height/.test(n)), boxNotes);
   } else {
     skipCheck('[6] the note on tall objects names "More options → Height"', 'no object of the boxes scene was flagged has_height');
+  }
+
+  // A box or cylinder measured in 3D (the report's `solid`) shows length x width x height in its
+  // label and its notes.
+  const solids = boxReport.objects.filter((o) => o.solid && o.solid.shape !== 'other' && o.solid.height_measured);
+  if (solids.length) {
+    const f = (v) => v.toFixed(1);
+    const shown = await page.evaluate((ids) => ids.map((id) => [
+      document.querySelector(`#overlay text.object-label[data-id="${id}"]`)?.textContent || '',
+      document.querySelector(`#objects-table tr[data-id="${id}"] td[data-field="notes"]`)?.textContent || '']), solids.map((o) => o.id));
+    const ok = solids.every((o, i) => {
+      const lwh = `${f(o.solid.length)} × ${f(o.solid.width)} × ${f(o.solid.height)} mm`;
+      return shown[i][0].includes(lwh) && shown[i][1].includes(lwh);
+    });
+    check('[3D] boxes and cylinders measured in 3D show L × W × H in their label and notes', ok, shown.map((s) => s.join(' / ')).join(' | '));
+  } else {
+    skipCheck('[3D] boxes and cylinders show L × W × H', 'the report has no object measured in 3D');
   }
 
   // No sheet: a clear message with a hint, no table, no ruler.

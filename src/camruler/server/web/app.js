@@ -99,9 +99,19 @@
   function clearMessage() { ui.message.hidden = true; ui.messageText.textContent = ''; ui.messageHint.textContent = ''; }
   // Only a detector names what an object is; a segmented or boxed outline has no class.
   function objectClass(o) { return o.source === 'detector' && o.label ? o.label : ''; }
+  // A box or cylinder measured in 3D (the report's `solid`): its length, width and height; the
+  // object's own figures are then its footprint on the sheet. Null for anything else.
+  const SHAPE_NAMES = { box: 'box', cylinder_standing: 'standing cylinder', cylinder_lying: 'lying cylinder' };
+  function solidOf(o) {
+    const s = o.solid;
+    return s && SHAPE_NAMES[s.shape] && s.height_measured && Number.isFinite(s.height) ? s : null;
+  }
+  function solidSize(s, u = units()) { return `${fmt(s.length, u)} × ${fmt(s.width, u)} × ${fmt(s.height, u)} ${u}`; }
   function objectFlags(o) {
     const flags = [];
-    if (o.has_height) flags.push(o.height_corrected ? 'height-corrected' : 'has height: footprint too large');
+    const solid = solidOf(o);
+    if (solid) flags.push(`${SHAPE_NAMES[solid.shape]} ${solidSize(solid)}`);
+    else if (o.has_height) flags.push(o.height_corrected ? 'height-corrected' : 'has height: footprint too large');
     if (o.overhangs_sheet) flags.push('overhangs the sheet');
     if (o.touches_image_border) flags.push('cut off by the photo edge');
     return flags;
@@ -427,7 +437,8 @@
     const labels = svgEl('g', { class: 'labels', 'aria-hidden': 'true' });
     const u = units(), size = 13 * scale, placed = [];
     for (const o of objects) {
-      const lines = [`#${o.id}`, `${fmt(o.length)} × ${fmt(o.width)} ${u}`];
+      const solid = solidOf(o);
+      const lines = [`#${o.id}`, solid ? solidSize(solid, u) : `${fmt(o.length)} × ${fmt(o.width)} ${u}`];
       const at = placeLabel(o, labelBox(lines, size), imageWh, placed);
       placed.push(at);
       const x = at.x + at.w / 2, y = at.y + at.h / 2;
@@ -494,6 +505,8 @@
       ['Max Feret', fmtLen(o.max_feret, u)], ['Uncertainty', `± ${fmtLen(o.uncertainty, u)}`],
       ['On sheet at', `(${fmt(o.center_sheet[0], u)}, ${fmt(o.center_sheet[1], u)}) ${u}`],
     ];
+    const solid = solidOf(o);
+    if (solid) rows.unshift(['Shape', SHAPE_NAMES[solid.shape]], ['L × W × H', solidSize(solid, u)]);
     if (objectClass(o)) rows.push(['Class', `${objectClass(o)} (score ${Number(o.score).toFixed(2)})`]);
     const flags = objectFlags(o);
     if (flags.length) rows.push(['Notes', flags.join('; ')]);
@@ -756,6 +769,11 @@
     return /[",\n\r]/.test(s) ? `"${s.replace(/"/g, '""')}"` : s;
   }
 
+  function solidCells(o, n) {
+    const solid = solidOf(o);
+    return solid ? [solid.shape, n(solid.length), n(solid.width), n(solid.height)] : ['', '', '', ''];
+  }
+
   // Figures rounded as the table shows them (the JSON download keeps the server's precision).
   function makeCsv() {
     const u = units();
@@ -763,12 +781,14 @@
     const header = ['image', 'id', 'class', `length_${u}`, `width_${u}`, `extent_x_${u}`, `extent_y_${u}`,
                     `diagonal_${u}`, `area_${u}2`, `max_feret_${u}`, `uncertainty_${u}`,
                     `center_x_${u}`, `center_y_${u}`, 'has_height', 'height_corrected',
-                    'overhangs_sheet', 'touches_image_border', 'score'];
+                    'overhangs_sheet', 'touches_image_border', 'score',
+                    'shape', `solid_length_${u}`, `solid_width_${u}`, `solid_height_${u}`];
     const lines = [header.join(',')];
     for (const o of keptObjects()) {
       lines.push([state.report.image.name, o.id, objectClass(o), n(o.length), n(o.width), n(o.extent_x), n(o.extent_y),
                   n(o.diagonal), n(o.area), n(o.max_feret), n(o.uncertainty), n(o.center_sheet[0]), n(o.center_sheet[1]),
-                  o.has_height, o.height_corrected, o.overhangs_sheet, o.touches_image_border, Number(o.score).toFixed(3)]
+                  o.has_height, o.height_corrected, o.overhangs_sheet, o.touches_image_border, Number(o.score).toFixed(3),
+                  ...solidCells(o, n)]
         .map(csvCell).join(','));
     }
     return lines.join('\n') + '\n';
@@ -834,7 +854,8 @@
       ctx.lineJoin = 'round';
       for (const o of keptObjects()) {
         ctx.strokeStyle = '#f76707'; ctx.lineWidth = line; path(o.contour_px); ctx.stroke();
-        const label = `#${o.id} ${fmt(o.length)} × ${fmt(o.width)} ${units()}`;
+        const solid = solidOf(o);
+        const label = `#${o.id} ${solid ? solidSize(solid) : `${fmt(o.length)} × ${fmt(o.width)} ${units()}`}`;
         ctx.lineWidth = font * 0.25; ctx.strokeStyle = 'rgba(0,0,0,0.8)'; ctx.fillStyle = '#fff';
         ctx.strokeText(label, o.center_px[0], o.center_px[1]);
         ctx.fillText(label, o.center_px[0], o.center_px[1]);
