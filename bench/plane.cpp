@@ -120,6 +120,18 @@ void BM_HeightFromEdges(benchmark::State& state) {
 }
 BENCHMARK(BM_HeightFromEdges)->Args({2592, 1944})->Unit(benchmark::kMillisecond);
 
+// Mean time of each step over the iterations, and the scene's accuracy beside it.
+void report_steps(benchmark::State& state, const plane::LocateTimings& sum, double pose_err,
+                  double cuboid_err) {
+  const double n = double(state.iterations());
+  state.counters["find_ms"] = sum.find_ms / n;
+  state.counters["segment_ms"] = sum.segment_ms / n;
+  state.counters["correct_ms"] = sum.correct_ms / n;
+  state.counters["cuboid_ms"] = sum.cuboid_ms / n;
+  state.counters["pose_err_mm"] = pose_err;
+  state.counters["cuboid_err_mm"] = cuboid_err;
+}
+
 void BM_Locate(benchmark::State& state) {
   const Fixture& f = fixture(int(state.range(0)), int(state.range(1)));
   plane::LocateTimings sum;
@@ -129,14 +141,8 @@ void BM_Locate(benchmark::State& state) {
     sum.correct_ms += r.timings.correct_ms, sum.cuboid_ms += r.timings.cuboid_ms;
     benchmark::DoNotOptimize(r);
   }
-  const double n = double(state.iterations());
   state.counters["objects"] = double(f.report.objects.size());
-  state.counters["find_ms"] = sum.find_ms / n;
-  state.counters["segment_ms"] = sum.segment_ms / n;
-  state.counters["correct_ms"] = sum.correct_ms / n;
-  state.counters["cuboid_ms"] = sum.cuboid_ms / n;
-  state.counters["pose_err_mm"] = f.pose_err;
-  state.counters["cuboid_err_mm"] = f.cuboid_err;
+  report_steps(state, sum, f.pose_err, f.cuboid_err);
 }
 BENCHMARK(BM_Locate)->Args({1600, 1200})->Args({2592, 1944})->Unit(benchmark::kMillisecond);
 
@@ -207,15 +213,9 @@ void BM_LocateAgainstBackground(benchmark::State& state) {
     objects = r.objects.size();
     benchmark::DoNotOptimize(r);
   }
-  const double n = double(state.iterations());
   state.counters["boxes"] = double(f.truths);
   state.counters["objects"] = double(objects);
-  state.counters["find_ms"] = sum.find_ms / n;
-  state.counters["segment_ms"] = sum.segment_ms / n;
-  state.counters["correct_ms"] = sum.correct_ms / n;
-  state.counters["cuboid_ms"] = sum.cuboid_ms / n;
-  state.counters["pose_err_mm"] = f.pose_err;
-  state.counters["cuboid_err_mm"] = f.cuboid_err;
+  report_steps(state, sum, f.pose_err, f.cuboid_err);
 }
 BENCHMARK(BM_LocateAgainstBackground)->Unit(benchmark::kMillisecond);
 
