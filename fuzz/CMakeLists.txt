@@ -20,10 +20,14 @@ function(camruler_fuzzer name)
   target_link_libraries(fuzz_${name} PRIVATE ${ARG_LIBS})
 endfunction()
 
+# The OpenCV media plugin's source is compiled in (media/opencv_media_loader.h): the other
+# formats are decoded in the harness itself, instrumented, instead of in a loaded plugin.
 camruler_fuzzer(image_loader
   SOURCES ${src}/io/image_loader.cpp ${src}/io/image_admission.cpp ${src}/io/image_format.cpp
           ${src}/io/jpeg_decoder.cpp ${src}/io/exif_orientation.cpp
-  LIBS opencv_imgcodecs opencv_core PkgConfig::FUZZ_CODECS)
+          ${src}/media/image_decoding.cpp ${src}/media/opencv_media_loader.cpp
+          ${src}/media/plugin/opencv_media_plugin.cpp
+  LIBS opencv_imgcodecs opencv_videoio opencv_core PkgConfig::FUZZ_CODECS ${CMAKE_DL_LIBS})
 camruler_fuzzer(mot_reader SOURCES ${src}/io/mot_io.cpp LIBS opencv_core)
 camruler_fuzzer(stereo_calibration
   SOURCES ${src}/io/stereo_calibration_io.cpp ${src}/io/file_storage_matrix.cpp

@@ -5,9 +5,8 @@
 #include "command.h"
 #include "exit_codes.h"
 
+#include "camruler/media/image_encoding.h"
 #include "camruler/synth/yolo_dataset.h"
-
-#include <opencv2/imgcodecs.hpp>
 
 #include <cstdio>
 #include <filesystem>
@@ -78,12 +77,7 @@ int run_dataset_synth(const DatasetSynthArgs& a) {
     std::snprintf(name, sizeof name, "%06d", i);
     const fs::path jpg = root / "images" / synth::split_name(split) / (std::string(name) + ".jpg");
     const fs::path txt = root / "labels" / synth::split_name(split) / (std::string(name) + ".txt");
-    bool ok = false;
-    try {
-      ok = cv::imwrite(jpg.string(), image.bgr, {cv::IMWRITE_JPEG_QUALITY, 92});
-    } catch (const cv::Exception&) {
-      ok = false;
-    }
+    const bool ok = media::write_image(jpg.string(), image.bgr, {cv::IMWRITE_JPEG_QUALITY, 92});
     if (!ok || !write_text(txt, synth::yolo_label_text(image))) {
       std::cerr << "camruler dataset synth: cannot write " << jpg.string() << " or its label.\n";
       return kExitOutput;

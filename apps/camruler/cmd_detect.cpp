@@ -5,9 +5,9 @@
 
 #include "camruler/detect/yolo_detector.h"
 #include "camruler/io/image_loader.h"
+#include "camruler/media/image_encoding.h"
 
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <filesystem>
@@ -129,7 +129,7 @@ int run_detect(const DetectArgs& a) {
     if (!a.annotate.empty()) {
       const auto out = std::filesystem::path(a.annotate) /
                        (std::filesystem::path(path).stem().string() + ".detect.jpg");
-      if (!cv::imwrite(out.string(), annotated(bgr, found))) {
+      if (!media::write_image(out.string(), annotated(bgr, found))) {
         std::cerr << "camruler detect: cannot write '" << out.string() << "'.\n";
         return kExitOutput;
       }

@@ -6,11 +6,10 @@
 #include "exit_codes.h"
 
 #include "camruler/io/mot_io.h"
+#include "camruler/media/video_writer.h"
 #include "camruler/synth/track_sequence.h"
 #include "camruler/track/mot_metrics.h"
 #include "camruler/track/sequence_evaluation.h"
-
-#include <opencv2/videoio.hpp>
 
 #include <cstdio>
 #include <filesystem>
@@ -177,8 +176,9 @@ int run_synthetic(const EvalTrackArgs& a) {
     }
     if (!a.write_dir.empty() && a.write_video) {
       // MJPG at high quality: lossy, but close enough for camera-motion compensation.
-      cv::VideoWriter writer(prefix + "video.avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 30,
-                             cv::Size(options.width, options.height));
+      media::VideoWriter writer(prefix + "video.avi",
+                                media::VideoWriter::fourcc('M', 'J', 'P', 'G'), 30,
+                                cv::Size(options.width, options.height));
       if (!writer.isOpened()) {
         std::cerr << "camruler: cannot write " << prefix << "video.avi.\n";
         return kExitOutput;

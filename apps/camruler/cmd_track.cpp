@@ -6,10 +6,12 @@
 
 #include "camruler/detect/yolo_detector.h"
 #include "camruler/io/mot_io.h"
+#include "camruler/media/opencv_media_loader.h"
+#include "camruler/media/video_capture.h"
+#include "camruler/media/video_writer.h"
 #include "camruler/track/tracker.h"
 
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 
 #include <chrono>
 #include <filesystem>
@@ -113,13 +115,17 @@ int run_track(const TrackArgs& a) {
       last_supplied_frame = std::max(last_supplied_frame, r.frame);
     }
   }
-  cv::VideoCapture capture;
+  media::VideoCapture capture;
   if (!video.empty()) {
     if (!std::filesystem::exists(video)) {
       std::cerr << "camruler: video " << video << " does not exist.\n";
       return kExitInput;
     }
-    if (!capture.open(video) || !capture.isOpened()) {
+    if (!capture.open(video) && !media::opencv_media_problem().empty()) {
+      std::cerr << "camruler: " << media::opencv_media_problem() << ".\n";
+      return kExitInput;
+    }
+    if (!capture.isOpened()) {
       std::cerr << "camruler: cannot open video " << video
                 << " (not a video, or a codec OpenCV's FFmpeg backend lacks).\n";
       return kExitInput;
@@ -157,7 +163,7 @@ int run_track(const TrackArgs& a) {
     }
   }
   std::ostream& out = a.output == "-" ? std::cout : out_file;
-  cv::VideoWriter writer;
+  media::VideoWriter writer;
 
   std::unique_ptr<track::MultiObjectTracker> tracker = track::make_tracker(*config);
   double update_s = 0;
@@ -193,8 +199,8 @@ int run_track(const TrackArgs& a) {
     if (!a.annotated.empty()) {
       if (!writer.isOpened()) {
         const std::string ext = std::filesystem::path(a.annotated).extension().string();
-        const int fourcc = ext == ".mp4" ? cv::VideoWriter::fourcc('m', 'p', '4', 'v')
-                                         : cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
+        const int fourcc = ext == ".mp4" ? media::VideoWriter::fourcc('m', 'p', '4', 'v')
+                                         : media::VideoWriter::fourcc('M', 'J', 'P', 'G');
         if (!writer.open(a.annotated, fourcc, fps, frame.size())) {
           std::cerr << "camruler: cannot write the annotated video " << a.annotated
                     << " (use .avi or .mp4).\n";

@@ -1,10 +1,7 @@
-# The I/O edge may use every layer below it (whichever exist).
-set(io_deps camruler::core opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
-foreach(layer synth detect track measure stereo plane)
-  if(TARGET camruler_${layer})
-    list(APPEND io_deps camruler::${layer})
-  endif()
-endforeach()
+# The I/O edge: files and formats for the layers below it. Its real dependencies: the ground-truth
+# readers (synth, eval), measure_photo (measure), the calibration and model files (stereo, plane).
+set(io_deps camruler::core camruler::media camruler::synth camruler::measure camruler::stereo
+            camruler::plane camruler::eval opencv_imgproc nlohmann_json::nlohmann_json)
 # libexif (Debian's libexif-dev) reads the focal length from photos; no CMake package, so pkg-config.
 # The image codecs (libjpeg62-turbo-dev, libpng-dev, libwebp-dev, libtiff-dev) are the libraries
 # OpenCV decodes with: image admission reads each header with the decoder's own code.

@@ -4,7 +4,8 @@
 #include "camruler/io/image_admission.h"
 #include "camruler/io/jpeg_decoder.h"
 
-#include <opencv2/imgcodecs.hpp>
+#include "camruler/media/image_decoding.h"
+#include "camruler/media/opencv_media_loader.h"
 
 #include <algorithm>
 #include <fstream>
@@ -45,15 +46,12 @@ std::variant<LoadedImage, LoadError> decode_jpeg_image(const std::vector<uint8_t
   return out;
 }
 
-std::variant<LoadedImage, LoadError> decode_with_opencv(const std::vector<uint8_t>& bytes,
+std::variant<LoadedImage, LoadError> decode_with_plugin(const std::vector<uint8_t>& bytes,
                                                         const std::string& name,
                                                         const ImageHeader& header) {
-  cv::Mat image;
-  try {
-    image = cv::imdecode(bytes, cv::IMREAD_COLOR);
-  } catch (const cv::Exception&) {
-    image.release();
-  }
+  const cv::Mat image = media::decode_image(bytes, cv::IMREAD_COLOR);
+  if (image.empty() && !media::opencv_media_problem().empty())
+    return LoadError{LoadErrorKind::kNotAnImage, name + ": " + media::opencv_media_problem()};
   if (image.empty())
     return LoadError{LoadErrorKind::kNotAnImage, name + ": not a readable " +
                                                      format_name(header.format) +
@@ -67,7 +65,7 @@ std::variant<LoadedImage, LoadError> decode_admitted(const std::vector<uint8_t>&
   auto admitted = admit_image(bytes, name, policy_of(options));
   if (auto* e = std::get_if<LoadError>(&admitted)) return *e;
   const ImageHeader& header = std::get<ImageHeader>(admitted);
-  if (header.format != ImageFormat::kJpeg) return decode_with_opencv(bytes, name, header);
+  if (header.format != ImageFormat::kJpeg) return decode_with_plugin(bytes, name, header);
   const bool reduce =
       options.reduce_above_megapixels > 0 &&
       double(header.width) * double(header.height) > options.reduce_above_megapixels * 1e6;

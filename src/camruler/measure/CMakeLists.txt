@@ -1,1 +1,3 @@
-camruler_module(measure DEPS camruler::core camruler::solid)
+# measure: sheet finding, object segmentation and the measurement pipeline; detector boxes come in
+# through the detect layer's Detector interface (--model).
+camruler_module(measure DEPS camruler::core camruler::solid camruler::detect)
