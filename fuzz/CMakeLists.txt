@@ -37,5 +37,5 @@ camruler_fuzzer(plane_calibration
   ${src}/io/calibration_file.cpp LIBS opencv_core)
 camruler_fuzzer(yolo_graph SOURCES ${src}/detect/yolo_graph.cpp
   LIBS onnx_proto protobuf::libprotobuf opencv_core)
-camruler_fuzzer(tracker_config SOURCES ${src}/track/tracker_config.cpp LIBS opencv_core)
+camruler_fuzzer(tracker_config SOURCES ${src}/track/tracker_config.cpp LIBS opencv_core yaml-cpp)
 camruler_fuzzer(reference_spec SOURCES ${src}/core/reference_spec.cpp ${src}/core/units.cpp)

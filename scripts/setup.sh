@@ -8,7 +8,7 @@ PKGS=(build-essential cmake pkg-config ccache
       libopencv-dev nlohmann-json3-dev libcli11-dev libcpp-httplib-dev
       libgtest-dev libgmock-dev libbenchmark-dev libexif-dev
       libjpeg62-turbo-dev libpng-dev libwebp-dev libtiff-dev clang
-      libonnx-dev libprotobuf-dev protobuf-compiler python3-opencv chromium nodejs)
+      libonnx-dev libprotobuf-dev protobuf-compiler libyaml-cpp-dev python3-opencv chromium nodejs)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 namespace camruler::track {
 namespace {
 
@@ -97,6 +100,51 @@ TEST(TrackerConfig, Builtins) {
   EXPECT_EQ(builtin_tracker_config("botsort.yaml")->tracker_type, TrackerType::kBotSort);
   EXPECT_FALSE(builtin_tracker_config("deepsort"));
   EXPECT_TRUE(TrackerConfig::botsort().validate().empty());
+}
+
+// What a YAML reader gives for free: quoting, comments after quotes, anchors and flow style.
+TEST(TrackerConfig, ReadsYamlAsYaml) {
+  const auto p = parse_tracker_config(
+      "tracker_type: 'bytetrack'  # quoted\n"
+      "track_high_thresh: &high 0.4\n"
+      "new_track_thresh: *high\n"
+      "model: \"a # not a comment\"\n");
+  ASSERT_TRUE(p.config) << p.error;
+  EXPECT_EQ(p.config->tracker_type, TrackerType::kByteTrack);
+  EXPECT_EQ(p.config->new_track_thresh, 0.4);
+  EXPECT_EQ(p.config->model, "a # not a comment");
+  const auto flow = parse_tracker_config("{tracker_type: botsort, track_buffer: 45}\n");
+  ASSERT_TRUE(flow.config) << flow.error;
+  EXPECT_EQ(flow.config->track_buffer, 45);
+  EXPECT_TRUE(parse_tracker_config("").config);  // an empty file: the defaults
+}
+
+TEST(TrackerConfig, BrokenYamlNamesTheLine) {
+  const auto p = parse_tracker_config("tracker_type: botsort\nmatch_thresh: [0.8\n");
+  EXPECT_FALSE(p.config);
+  EXPECT_EQ(p.error.rfind("line ", 0), 0u) << p.error;
+  EXPECT_EQ(parse_tracker_config("match_thresh: [0.8, 0.7]\n").error,
+            "line 1: nested keys and lists are not part of a tracker file ('match_thresh').");
+  EXPECT_EQ(parse_tracker_config(": 0.8\n").error, "line 1: a key is missing before ':'.");
+  EXPECT_FALSE(parse_tracker_config(std::string(5000, '[')).config);  // too deep: refused
+}
+
+// Every input the tracker_config fuzzer kept or crashed on (tests/fuzz/) parses again without
+// crashing or throwing.
+TEST(TrackerConfig, FuzzInputsParseWithoutCrashing) {
+  int inputs = 0;
+  for (const char* dir : {"tests/fuzz/tracker_config", "tests/fuzz/regressions/tracker_config"}) {
+    const std::filesystem::path path = std::filesystem::path(CAMRULER_SOURCE_DIR) / dir;
+    if (!std::filesystem::is_directory(path)) continue;
+    for (const auto& entry : std::filesystem::directory_iterator(path)) {
+      std::ifstream file(entry.path(), std::ios::binary);
+      const std::string text{std::istreambuf_iterator<char>(file), {}};
+      const TrackerConfigParse p = parse_tracker_config(text);
+      EXPECT_NE(p.config.has_value(), !p.error.empty()) << entry.path();
+      ++inputs;
+    }
+  }
+  EXPECT_GT(inputs, 0);
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 #include <cstdlib>
 #include <sstream>
 
+#include <yaml-cpp/yaml.h>
+
 namespace camruler::track {
 
 TrackerConfig TrackerConfig::bytetrack() {
@@ -49,35 +51,6 @@ std::optional<TrackerConfig> builtin_tracker_config(const std::string& name) {
 
 namespace {
 
-std::string trim(const std::string& s) {
-  size_t b = 0, e = s.size();
-  while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
-  while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
-  return s.substr(b, e - b);
-}
-
-// Removes a '#' comment that is not inside quotes.
-std::string strip_comment(const std::string& s) {
-  char quote = 0;
-  for (size_t i = 0; i < s.size(); ++i) {
-    const char ch = s[i];
-    if (quote) {
-      if (ch == quote) quote = 0;
-    } else if (ch == '"' || ch == '\'') {
-      quote = ch;
-    } else if (ch == '#' && (i == 0 || std::isspace(static_cast<unsigned char>(s[i - 1])))) {
-      return s.substr(0, i);
-    }
-  }
-  return s;
-}
-
-std::string unquote(const std::string& s) {
-  if (s.size() >= 2 && (s.front() == '"' || s.front() == '\'') && s.back() == s.front())
-    return s.substr(1, s.size() - 2);
-  return s;
-}
-
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char ch) { return std::tolower(ch); });
   return s;
@@ -88,34 +61,56 @@ struct Entry {
   std::string key, value;
 };
 
+int line_of(const YAML::Node& node) {
+  return node.Mark().line + 1;
+}
+
+// The text of a 1-based line of the file, without its comment and surrounding spaces: what the
+// user wrote where the file stops being a list of 'key: value' lines.
+std::string line_text(const std::string& text, int line) {
+  std::istringstream in(text);
+  std::string raw;
+  int at = 0;
+  while (at < line && std::getline(in, raw)) ++at;
+  const size_t hash = raw.find(" #");
+  if (hash != std::string::npos) raw.resize(hash);
+  const size_t b = raw.find_first_not_of(" \t\r");
+  const size_t e = raw.find_last_not_of(" \t\r");
+  return b == std::string::npos ? std::string() : raw.substr(b, e - b + 1);
+}
+
 }  // namespace
 
 TrackerConfigParse parse_tracker_config(const std::string& text) {
   TrackerConfigParse out;
-  std::vector<Entry> entries;
-  std::istringstream in(text);
-  std::string raw;
-  int line_no = 0;
   auto fail = [&](int line, const std::string& what) {
     out.config.reset();
     out.error = "line " + std::to_string(line) + ": " + what;
     return out;
   };
-  while (std::getline(in, raw)) {
-    ++line_no;
-    if (!raw.empty() && raw.back() == '\r') raw.pop_back();
-    if (line_no == 1 && raw.size() >= 3 && raw.compare(0, 3, "\xEF\xBB\xBF") == 0)
-      raw = raw.substr(3);  // UTF-8 byte-order mark
-    const std::string line = trim(strip_comment(raw));
-    if (line.empty() || line[0] == '%' || line == "---" || line == "...") continue;
-    const size_t colon = line.find(':');
-    if (colon == std::string::npos)
-      return fail(line_no, "expected 'key: value', got '" + line + "'.");
-    Entry e{line_no, trim(line.substr(0, colon)), unquote(trim(line.substr(colon + 1)))};
-    if (e.key.empty()) return fail(line_no, "a key is missing before ':'.");
-    if (!raw.empty() && std::isspace(static_cast<unsigned char>(raw[0])))
-      return fail(line_no, "nested keys are not part of a tracker file ('" + e.key + "').");
-    entries.push_back(std::move(e));
+  // yaml-cpp reads the file (comments, quoting, anchors, flow style, a byte-order mark); a tracker
+  // file is then one mapping of names to single values.
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    return fail(e.mark.line + 1, e.msg + ".");
+  }
+  std::vector<Entry> entries;
+  if (root.IsDefined() && !root.IsNull() && !root.IsMap())
+    return fail(line_of(root),
+                "expected 'key: value', got '" + line_text(text, line_of(root)) + "'.");
+  if (root.IsMap()) {
+    for (const auto& item : root) {
+      const int line = line_of(item.first);
+      if (item.first.IsNull() || (item.first.IsScalar() && item.first.Scalar().empty()))
+        return fail(line, "a key is missing before ':'.");
+      if (!item.first.IsScalar()) return fail(line, "a key must be a name.");
+      const std::string key = item.first.Scalar();
+      if (item.second.IsMap() || item.second.IsSequence())
+        return fail(line, "nested keys and lists are not part of a tracker file ('" + key + "').");
+      entries.push_back({line, key, item.second.IsScalar() ? item.second.Scalar() : ""});
+    }
   }
   // tracker_type first: it chooses the defaults of the keys the file leaves out.
   TrackerConfig config = TrackerConfig::botsort();
