@@ -203,7 +203,8 @@ Residuals residuals(const LightingChange& l, const ResidualNoise& noise, const c
 // the table's texture shows through it, scaled, where an object's surface hides it. Per window
 // of window_px where the empty photo has texture well above the noise: a shadow "follows" it
 // (the high-pass of log photo - log empty, which a smooth factor leaves out, also across a
-// penumbra's ramp, has less than half the texture's energy), a surface "contradicts" it.
+// penumbra's ramp, has well under half the texture's energy above the noise), a surface
+// "contradicts" it (well over half).
 // Seeds: pixels that follow, and, where no texture tells, pixels darkened with their colour
 // kept (the board finder's one-light shadow). Grown into darkened pixels that do not
 // contradict and whose factors are those of the seeds nearby. A dark surface over a
@@ -281,8 +282,9 @@ cv::Mat shadow_pixels(const Residuals& r, int window_px) {
       const float a = r.noise_y / std::max(1.0f, ms[x]), b = r.noise_y / std::max(1.0f, me[x]);
       const float noise = a * a + b * b;
       if (te[x] < 3 * noise) continue;  // no texture to tell
-      if (ce[x] < 0.5f * te[x] + 1.5f * noise) f[x] = 255;
-      if (ce[x] > 0.8f * te[x] + 1.5f * noise) c[x] = 255;
+      // A shadow leaves the change at the noise, a surface adds the texture to it.
+      if (ce[x] < 0.4f * te[x] + 1.2f * noise) f[x] = 255;
+      if (ce[x] > 0.6f * te[x] + 1.2f * noise) c[x] = 255;
     }
   }
   const cv::Mat candidates = r.darkened & ~contradicts;

@@ -106,9 +106,15 @@ cv::Vec3d plane_albedo(const WorkplaneSceneSpec& spec, double x, double y) {
   }
   const double m = spec.margin_mm;
   if (x >= -m && y >= -m && x < sx + m && y < sy + m) return {226, 228, 228};
-  // Table: grey-brown with a gentle grain.
+  // Table: grey-brown with a gentle grain and a fine speckle (1.5 mm cells), the texture a
+  // real table or mat shows through a shadow.
   const double grain = 10 * std::sin(x * 0.05 + 3 * std::sin(y * 0.011)) + 5 * std::sin(y * 0.21);
-  return {95 + grain, 115 + grain, 135 + grain};
+  const auto cell = [](double v) { return int64_t(std::floor(v / 1.5)); };
+  uint64_t h =
+      uint64_t(cell(x)) * 0x9E3779B97F4A7C15ull ^ uint64_t(cell(y)) * 0xC2B2AE3D27D4EB4Full;
+  h ^= h >> 29, h *= 0xBF58476D1CE4E5B9ull, h ^= h >> 32;
+  const double speckle = 24 * (double(h % 1000) / 1000.0 - 0.5);
+  return {95 + grain + speckle, 115 + grain + speckle, 135 + grain + speckle};
 }
 
 }  // namespace
