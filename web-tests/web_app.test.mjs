@@ -28,6 +28,9 @@ const camruler = path.resolve(args.camruler || path.join(here, '..', 'build', 'c
 const chromiumPath = args.chromium || '/usr/bin/chromium';
 const outDir = path.resolve(args.out || path.join(here, '..', 'build', 'test-output', 'web'));
 const sharedDir = path.resolve(args.shared || path.join(here, '..', '..', 'shared'));
+// --docs-img DIR: also write the desktop and phone views of the generated scene's result there
+// (docs/img, the screenshots in docs/WEB_APP.md).
+const docsImgDir = args['docs-img'] ? path.resolve(args['docs-img']) : null;
 
 function skip(why) {
   console.log(`skipped: ${why}`);
@@ -199,6 +202,163 @@ async function photoToScreen(page, imageSize) {
 }
 const rulerMm = async (page) => Number(await page.locator('#ruler-result').getAttribute('data-mm'));
 
+// The 3x3 homography (row-major) that maps the four points `from` onto the four points `to`.
+function homography(from, to) {
+  const a = [], b = [];
+  for (let i = 0; i < 4; i++) {
+    const [x, y] = from[i], [u, v] = to[i];
+    a.push([x, y, 1, 0, 0, 0, -u * x, -u * y]); b.push(u);
+    a.push([0, 0, 0, x, y, 1, -v * x, -v * y]); b.push(v);
+  }
+  for (let c = 0; c < 8; c++) {  // Gauss-Jordan with partial pivoting
+    let p = c;
+    for (let r = c + 1; r < 8; r++) if (Math.abs(a[r][c]) > Math.abs(a[p][c])) p = r;
+    [a[c], a[p]] = [a[p], a[c]]; [b[c], b[p]] = [b[p], b[c]];
+    for (let r = 0; r < 8; r++) {
+      if (r === c) continue;
+      const f = a[r][c] / a[c][c];
+      for (let k = c; k < 8; k++) a[r][k] -= f * a[c][k];
+      b[r] -= f * b[c];
+    }
+  }
+  const h = b.map((v, i) => v / a[i][i]);
+  return (p) => { const w = h[6] * p[0] + h[7] * p[1] + 1; return [(h[0] * p[0] + h[1] * p[1] + h[2]) / w, (h[3] * p[0] + h[4] * p[1] + h[5]) / w]; };
+}
+
+// A generated scene with one more object: a red oval (an ellipse of length x width mm, a flat
+// sole, say) lying on the table beside the sheet, drawn into the photo through the sheet's true
+// homography (the renderer puts every object on the sheet, so the test draws this one itself, in
+// the browser's canvas). The first side of the sheet with room for it, 25 mm from its edge,
+// inside the photo. (An oval, not a card: the sheet finder can take a rectangle on the table for
+// a second sheet seen in perspective, which is its matter, not the page's.)
+async function photoWithOvalBeside(browser, photoFile, truth, sheetMm, size, outFile) {
+  const [w, h] = truth.image_size;
+  const [sw, sl] = sheetMm;
+  const imageFromSheet = homography([[0, 0], [sw, 0], [sw, sl], [0, sl]], truth.sheets[0].corners_in_image);
+  const gap = 25, margin = 0.06 * Math.min(w, h);
+  const [a, b] = [size[0] / 2, size[1] / 2];
+  const oval = (cx, cy) => Array.from({ length: 96 }, (_, i) => [cx + a * Math.cos((i * Math.PI) / 48), cy + b * Math.sin((i * Math.PI) / 48)]);
+  const places = [oval(-gap - a, sl / 2), oval(sw + gap + a, sl / 2), oval(sw / 2, -gap - b), oval(sw / 2, sl + gap + b)];
+  const outline = places.map((q) => q.map(imageFromSheet))
+    .find((q) => q.every(([x, y]) => x > margin && x < w - margin && y > margin && y < h - margin));
+  if (!outline) return null;
+  const page = await browser.newPage();
+  const jpeg = await page.evaluate(async ({ src, outline }) => {
+    const img = new Image();
+    img.src = src;
+    await img.decode();
+    const canvas = document.createElement('canvas');
+    canvas.width = img.naturalWidth; canvas.height = img.naturalHeight;
+    const ctx = canvas.getContext('2d');
+    ctx.drawImage(img, 0, 0);
+    ctx.filter = 'blur(0.7px)';  // the renderer's optics soften every edge too
+    ctx.fillStyle = 'rgb(196, 52, 44)';
+    ctx.beginPath();
+    outline.forEach(([x, y], i) => (i ? ctx.lineTo(x, y) : ctx.moveTo(x, y)));
+    ctx.closePath();
+    ctx.fill();
+    return canvas.toDataURL('image/jpeg', 0.92).split(',')[1];
+  }, { src: `data:image/jpeg;base64,${fs.readFileSync(photoFile).toString('base64')}`, outline });
+  await page.close();
+  fs.writeFileSync(outFile, Buffer.from(jpeg, 'base64'));
+  const center = outline.reduce((c, p) => [c[0] + p[0] / outline.length, c[1] + p[1] / outline.length], [0, 0]);
+  return { outline, center, length: Math.max(...size), width: Math.min(...size) };
+}
+
+// Box mode: a drag from `from` to `to` (screen px) by mouse or, on a touch screen, by finger.
+async function dragBox(page, from, to, touch) {
+  await page.locator('#box-button').scrollIntoViewIfNeeded();
+  if (touch) await page.tap('#box-button'); else await page.click('#box-button');
+  if (touch) return touchDrag(page, from, to);
+  await page.mouse.move(...from);
+  await page.mouse.down();
+  await page.mouse.move((from[0] + to[0]) / 2, (from[1] + to[1]) / 2, { steps: 4 });
+  await page.mouse.move(...to, { steps: 4 });
+  await page.mouse.up();
+}
+
+// [11] An oval on the table beside the sheet: left out of the automatic outlines (it is off the
+// sheet), then measured from a box dragged around it, as the user sees it in the table.
+async function checkBoxBesideSheet(page, beside, truth, screen, touch) {
+  await upload(page, beside.file, `${screen} oval beside the sheet`);
+  const before = await tableRows(page);
+  const nearOval = (r) => Math.hypot(r.center[0] - beside.center[0], r.center[1] - beside.center[1]) < 20;
+  const toScreen = await photoToScreen(page, truth.image_size);
+  const pts = beside.outline.map(toScreen);
+  const pad = 14;  // screen px around the oval
+  const from = [Math.min(...pts.map((p) => p[0])) - pad, Math.min(...pts.map((p) => p[1])) - pad];
+  const to = [Math.max(...pts.map((p) => p[0])) + pad, Math.max(...pts.map((p) => p[1])) + pad];
+  await dragBox(page, from, to, touch);
+  const state = await waitForResult(page);
+  await page.waitForSelector('#objects-table tbody tr[data-source="box"]', { timeout: 30000 }).catch(() => {});
+  await recordCliWords(page, `${screen} box beside the sheet`);
+  const after = await tableRows(page);
+  const boxed = after.filter(nearOval);
+  const source = boxed.length ? await page.locator(`#objects-table tbody tr[data-id="${boxed[0].id}"]`).getAttribute('data-source') : null;
+  const label = boxed.length ? await page.locator(`#overlay text.object-label[data-id="${boxed[0].id}"]`).textContent().catch(() => '') : '';
+  const tol = (x) => Math.max(2.0, 0.03 * x);
+  check(`[11] ${screen}: a box ${touch ? 'drawn by touch' : 'dragged'} around an oval beside the sheet measures it (${beside.length} x ${beside.width} mm)`,
+        before.length === truth.objects.length && !before.some(nearOval) && state === 'done' && boxed.length === 1 && source === 'box' &&
+          Math.abs(boxed[0].length - beside.length) <= tol(beside.length) && Math.abs(boxed[0].width - beside.width) <= tol(beside.width) &&
+          after.length === before.length + 1 && label.startsWith(`#${boxed[0].id}`) && label.includes(`${boxed[0].lengthText} × ${boxed[0].widthText}`),
+        `${before.length} rows before (${before.some(nearOval) ? 'the oval among them' : 'not the oval'}), ${after.length} after, ` +
+          (boxed.length ? `#${boxed[0].id} from ${source}: ${boxed[0].length} x ${boxed[0].width} mm, label "${label}"` : `no row at the oval, ${state}`));
+}
+
+// [11] Several coins of about one size: the page asks which is the reference, the user clicks
+// (taps) one, and the result takes that coin as the reference: its outline is the reference's,
+// it leaves the table and the other coins are measured against it.
+async function checkClickCoin(page, coinsPhoto, coinsTruth, coin, screen, touch) {
+  await page.selectOption('#reference', 'disc');
+  await page.fill('#disc-d', String(Number(coin.metrics.length_mm.toFixed(2))));
+  const state = await upload(page, coinsPhoto, `${screen} several coins`);
+  const message = await page.locator('#message-text').textContent();
+  const hint = await page.locator('#message-hint').textContent();
+  const choices = await page.locator('#overlay circle.disc-choice').count();
+  const discs = coinsTruth.objects.filter((o) => o.kind === 'disc');
+  check(`[11] ${screen}: several similar coins: the page asks to click the coin that is the reference and circles each one`,
+        state === 'error' && /^Several coins were found/.test(message) && /Click the coin/.test(hint) && choices === discs.length,
+        `${state}: ${message} / ${hint}, ${choices} circles for ${discs.length} coins`);
+  const toScreen = await photoToScreen(page, coinsTruth.image_size);
+  const at = toScreen(coin.center_in_image);
+  if (touch) await page.touchscreen.tap(...at); else await page.mouse.click(...at);
+  // A tap's click comes after the tap returns: wait for the page to leave the question first.
+  await page.waitForFunction(() => document.getElementById('status').dataset.state !== 'error', null, { timeout: 10000 }).catch(() => {});
+  const after = await waitForResult(page);
+  await recordCliWords(page, `${screen} clicked coin`);
+  const seen = await page.evaluate(() => {
+    const outline = document.getElementById('sheet-outline');
+    const pts = outline ? outline.getAttribute('points').trim().split(/\s+/).map((p) => p.split(',').map(Number)) : [];
+    return { outlineCenter: pts.length ? pts.reduce((c, p) => [c[0] + p[0] / pts.length, c[1] + p[1] / pts.length], [0, 0]) : null,
+             rejected: !!outline && outline.classList.contains('rejected'),
+             choices: document.querySelectorAll('#overlay circle.disc-choice').length,
+             notes: document.getElementById('notes').textContent,
+             message: document.getElementById('message').hidden ? '' : document.getElementById('message-text').textContent };
+  });
+  const rows = await tableRows(page);
+  const near = (p, q, r) => Math.hypot(p[0] - q[0], p[1] - q[1]) < r;
+  const others = discs.filter((d) => d !== coin).map((d) => ({ d, row: rows.find((r) => near(r.center, d.center_in_image, 15)) }));
+  const diameter = Number(coin.metrics.length_mm.toFixed(2));
+  check(`[11] ${screen}: ${touch ? 'tapping' : 'clicking'} a coin makes it the reference (${diameter} mm at ${coin.center_in_image.map(Math.round)})`,
+        after === 'done' && !!seen.outlineCenter && !seen.rejected && near(seen.outlineCenter, coin.center_in_image, 8) && seen.choices === 0 &&
+          seen.notes.includes(`Coin of ${diameter} mm found`) && !rows.some((r) => near(r.center, coin.center_in_image, 15)) &&
+          others.every((o) => o.row && Math.abs(o.row.length - o.d.metrics.length_mm) <= 0.12 * o.d.metrics.length_mm) && !seen.message,
+        `${after}, reference outline at ${seen.outlineCenter && seen.outlineCenter.map(Math.round)}, ${seen.choices} circles left, ` +
+          `other coins ${others.map((o) => `${o.d.metrics.length_mm.toFixed(2)} mm -> ${o.row ? o.row.length : 'missing'}`).join(', ')}; ${seen.notes.slice(0, 60)}`);
+}
+
+// A view of the page as a person sees it on that screen (the photo and its result in view,
+// CSS pixels), for docs/WEB_APP.md.
+// On a wide screen the top of the page shows the controls beside the photo; on a narrow one the
+// photo is scrolled to the top.
+async function saveView(page, file) {
+  await page.evaluate(() => {
+    if (window.innerWidth >= 900) window.scrollTo(0, 0);
+    else document.getElementById('viewer').scrollIntoView({ block: 'start' });
+  });
+  await page.screenshot({ path: file, scale: 'css' });
+}
+
 function watchConsole(page, errors, tag) {
   // The browser logs every HTTP error status as a console error; the refusals tested are expected.
   page.on('console', (m) => {
@@ -225,6 +385,13 @@ try {
   const boxDir = path.join(work, 'boxes');
   execFileSync(camruler, ['synth', '--out', boxDir, '--count', '1', '--seed', '3', '--size', '1200x900', '--boxes', '2'], { stdio: 'ignore' });
   const boxesPhoto = path.join(boxDir, 'scene_0000.jpg');
+  // Three coins within 2 % of one size on a white desk (a wide scene, seed 13): no coin is the
+  // obvious reference, so the user clicks the one that is.
+  const coinsDir = path.join(work, 'coins');
+  execFileSync(camruler, ['synth', '--out', coinsDir, '--count', '1', '--seed', '13', '--size', '1200x900', '--kind', 'wide'], { stdio: 'ignore' });
+  const coinsPhoto = path.join(coinsDir, 'scene_0000.jpg');
+  const coinsTruth = JSON.parse(fs.readFileSync(path.join(coinsDir, 'scene_0000.truth.json'), 'utf8'));
+  const coinsInTruth = coinsTruth.objects.filter((o) => o.kind === 'disc');
   const noSheet = path.join(work, 'grey.png');
   fs.writeFileSync(noSheet, greyPng(320, 240));
   // Files that are no photo: text named .jpg, an empty .jpg, a .txt.
@@ -254,6 +421,9 @@ try {
     fs.rmSync(work, { recursive: true, force: true });
     skip(`Chromium at ${chromiumPath} did not start: ${String(e.message || e).split('\n')[0]}`);
   }
+  // The first scene with a 70 x 45 mm oval on the table beside the sheet (A4: 210 x 297 mm).
+  const beside = await photoWithOvalBeside(browser, photo, truth, [210, 297], [70, 45], path.join(outDir, 'oval_beside.jpg'));
+  if (beside) beside.file = path.join(outDir, 'oval_beside.jpg');
   const consoleErrors = [];
   const desktop = await browser.newContext({ viewport: { width: 1366, height: 900 }, acceptDownloads: true });
   const page = await desktop.newPage();
@@ -302,6 +472,8 @@ try {
   check('[10] the Object column says nothing for outlines without a detector (and is not shown)',
         rows.every((r) => r.label === '' && !r.labelShown) && !(await page.locator('#objects-table th', { hasText: 'Object' }).isVisible()),
         rows.map((r) => JSON.stringify(r.label)).join(' '));
+
+  await saveView(page, path.join(outDir, 'web_app_desktop.png'));
 
   // Hover shows all figures of an object.
   await page.locator('#overlay polygon.object-outline').first().hover({ force: true });
@@ -452,6 +624,12 @@ try {
           Math.hypot(boxedCenter[0] - targetCenter[0], boxedCenter[1] - targetCenter[1]) < 10,
         `${boxedLength} vs ${targetLength} mm`);
   await page.screenshot({ path: path.join(outDir, 'web_app_box.png') });
+  if (beside) {
+    await checkBoxBesideSheet(page, beside, truth, 'desktop', false);
+    await page.screenshot({ path: path.join(outDir, 'web_app_box_beside.png') });
+  } else {
+    check('[11] the first scene has room for a oval beside the sheet', false);
+  }
 
   // A field the server refuses is named by the page's control: a height over the limit.
   await page.click('details.more summary');
@@ -480,6 +658,11 @@ try {
   const coinNotes = await page.locator('#notes').textContent();
   check('a coin reference measures the objects and says scale only', coinRows > 0 && /scale only/.test(coinNotes),
         `${coinRows} rows, notes: ${coinNotes}`);
+  check('the scene of several coins has three', coinsInTruth.length === 3, `${coinsInTruth.length} coins`);
+  if (coinsInTruth.length) {
+    await checkClickCoin(page, coinsPhoto, coinsTruth, coinsInTruth[0], 'desktop', false);
+    await page.screenshot({ path: path.join(outDir, 'web_app_coin_clicked.png') });
+  }
   await page.selectOption('#reference', 'a4');
   await waitForResult(page);
 
@@ -566,7 +749,7 @@ try {
     check(`[1] the real card photo gives the command line's objects${offered ? ' with "Measure with this outline"' : ''}`,
           !!card && !!cliCard && Math.abs(card.length - cliCard.length) <= 0.5 && Math.abs(card.width - cliCard.width) <= 0.5,
           card && cliCard ? `page ${card.length} x ${card.width} mm, command line ${cliCard.length} x ${cliCard.width} mm, the card is 85.60 x 53.98` : 'no object');
-    await page.screenshot({ path: path.join(outDir, 'web_app_real_desktop.png'), fullPage: true });
+    await saveView(page, path.join(outDir, 'web_app_real_desktop.png'));
   } else {
     skipCheck('[1] the real card photo measures as on the command line', `no ${realCard}`);
   }
@@ -622,7 +805,8 @@ try {
   });
   check('[9] phone: the table is laid out as cards with every remove button in view',
         cards.display === 'grid' && cards.scroll <= 1 && cards.buttons.length === truth.objects.length && cards.buttons.every(Boolean), JSON.stringify(cards));
-  await phone.screenshot({ path: path.join(outDir, 'web_app_phone.png'), fullPage: true });
+  await phone.screenshot({ path: path.join(outDir, 'web_app_phone_full.png'), fullPage: true });
+  await saveView(phone, path.join(outDir, 'web_app_phone.png'));
 
   // Ruler by two taps and by one touch drag. A screen pixel is ~4.6 image px here (~1.2 mm).
   await phone.tap('#ruler-button');
@@ -637,6 +821,7 @@ try {
   check('[8] phone: ruler by one touch drag measures 210 mm (the page does not scroll)',
         Math.abs(touched - 210) < 3.5 && scrollAfter === scrollBefore, `${touched.toFixed(2)} mm, scroll ${scrollBefore} -> ${scrollAfter}`);
   await phone.tap('#ruler-button');
+  if (beside) await checkBoxBesideSheet(phone, beside, truth, 'phone', true);
 
   // Notes in the cards: the boxes scene's tall objects carry them.
   await upload(phone, boxesPhoto, 'phone boxes');
@@ -653,13 +838,14 @@ try {
   await phone.fill('#disc-d', '24.26');
   const discPhone = await inputShowsValue(phone, 'disc-d');
   check('[2] phone: the coin diameter box shows "24.26"', discPhone.ok, JSON.stringify(discPhone));
+  if (coinsInTruth.length) await checkClickCoin(phone, coinsPhoto, coinsTruth, coinsInTruth[coinsInTruth.length - 1], 'phone', true);
   await phone.selectOption('#reference', 'a4');
   await waitForResult(phone);
   if (fs.existsSync(realCard)) {
     await phone.selectOption('#reference', 'letter');
     await waitForResult(phone);
     await upload(phone, realCard, 'phone real card');
-    await phone.screenshot({ path: path.join(outDir, 'web_app_real_phone.png'), fullPage: true });
+    await saveView(phone, path.join(outDir, 'web_app_real_phone.png'));
   }
 
   check('[6] no message, note or hint on the page uses the command line\'s words', cliWordsSeen.length === 0, cliWordsSeen.join(' || '));
@@ -680,6 +866,12 @@ try {
     check('camruler serve stops cleanly on SIGTERM', !!status && status.code === 0, JSON.stringify(status));
   }
   fs.rmSync(work, { recursive: true, force: true });
+}
+if (docsImgDir) {
+  fs.mkdirSync(docsImgDir, { recursive: true });
+  for (const view of ['web_app_desktop.png', 'web_app_phone.png']) {
+    if (fs.existsSync(path.join(outDir, view))) fs.copyFileSync(path.join(outDir, view), path.join(docsImgDir, view));
+  }
 }
 const failed = results.filter((r) => !r.ok).length;
 console.log(`screenshots and downloads in ${outDir}`);

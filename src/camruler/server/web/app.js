@@ -483,18 +483,59 @@
     });
   }
 
-  // Several coins: each one found is a circle to click as the reference.
+  const DRAG_SCREEN_PX = 6;  // a press that moves less than this is a click
+
+  // Several coins: each one found is a circle to click (tap) as the reference, or to reach with
+  // Tab and choose with Enter. The press is taken where it is released (see chooseDiscAt), not
+  // from the circle's click: a phone moves a tap's click to the nearest element it finds
+  // clickable, which for a coin a few screen pixels wide is the photo around it.
+  function discChoices() {
+    const error = state.report && state.report.error;
+    return error && error.code === 'ambiguous_reference' ? state.report.reference.discs_found || [] : [];
+  }
+  function chooseDisc(d) {
+    state.discAt = d.center_px;
+    measure();
+  }
   function drawDiscChoices(svg) {
-    for (const d of state.report.reference.discs_found || []) {
-      const c = svgEl('circle', { class: 'disc-choice', cx: d.center_px[0], cy: d.center_px[1], r: d.diameter_px / 2 });
-      c.addEventListener('click', (e) => {
-        e.stopPropagation();
-        state.discAt = d.center_px;
-        measure();
+    for (const [i, d] of discChoices().entries()) {
+      const c = svgEl('circle', {
+        class: 'disc-choice', cx: d.center_px[0], cy: d.center_px[1], r: d.diameter_px / 2,
+        tabindex: '0', role: 'button', 'aria-label': `Coin ${i + 1}: make it the reference`,
+      });
+      c.addEventListener('keydown', (e) => {
+        if (e.key !== 'Enter' && e.key !== ' ') return;
+        e.preventDefault();
+        chooseDisc(d);
       });
       svg.appendChild(c);
     }
   }
+  // The coin under a press released at `e`, or the nearest one within a fingertip of it.
+  const FINGERTIP_SCREEN_PX = 20;
+  function discAtEvent(e) {
+    const p = imagePointFromEvent(e);
+    if (!p) return null;
+    const reach = FINGERTIP_SCREEN_PX * pxPerScreenPx();
+    let best = null, bestGap = Infinity;
+    for (const d of discChoices()) {
+      const gap = Math.hypot(p[0] - d.center_px[0], p[1] - d.center_px[1]) - d.diameter_px / 2;
+      if (gap <= Math.max(0, reach - d.diameter_px / 2) && gap < bestGap) { best = d; bestGap = gap; }
+    }
+    return best;
+  }
+  let discPress = null;  // where a press began, so that a drag (a scroll) chooses nothing
+  ui.overlay.addEventListener('pointerdown', (e) => {
+    discPress = discChoices().length && e.button <= 0 ? [e.clientX, e.clientY] : null;
+  });
+  ui.overlay.addEventListener('pointerup', (e) => {
+    const start = discPress;
+    discPress = null;
+    if (!start || state.ruler.active || state.box.active) return;
+    if (Math.hypot(e.clientX - start[0], e.clientY - start[1]) >= DRAG_SCREEN_PX) return;
+    const d = discAtEvent(e);
+    if (d) chooseDisc(d);
+  });
 
   function figureList(o) {
     const u = units();
@@ -714,7 +755,6 @@
   });
 
   // The ruler takes two clicks (taps), or one drag from the first point to the second.
-  const DRAG_SCREEN_PX = 6;  // a press that moves less than this is a click
   ui.overlay.addEventListener('pointerdown', (e) => {
     if (!state.ruler.active || state.box.active || e.button > 0) return;
     const p = imagePointFromEvent(e);
