@@ -241,8 +241,9 @@ RunFn setup_eval_measure(CLI::App& sub) {
   sub.add_option("--lighting", args->lighting,
                  "controlled, daylight, dim, flash, mixed or random (default)");
   sub.add_option("--kind", args->kind,
-                 "Generated scenes: default or wide (light tables, coloured light, glare, ID "
-                 "cards, pale objects, cylinders, touching objects, coins; docs/SYNTH.md)");
+                 "Generated scenes: default, wide (light tables, coloured light, glare, ID "
+                 "cards, pale objects, cylinders, touching objects, coins) or solid (boxes, "
+                 "standing and lying cylinders of many sizes; docs/SYNTH.md)");
   sub.add_option("--jobs,-j", args->jobs, "Scenes evaluated in parallel (default 2)");
   sub.add_flag("--per-scene", args->per_scene, "Print one line per scene and per true object");
   sub.add_flag("--verbose,-v", args->verbose, "Print every matched object");
@@ -274,7 +275,7 @@ RunFn setup_eval_measure(CLI::App& sub) {
     }
     const auto kind = synth::parse_scene_kind(args->kind);
     if (!kind) {
-      std::cerr << "camruler eval measure: --kind must be default or wide.\n";
+      std::cerr << "camruler eval measure: --kind must be default, wide or solid.\n";
       return kExitUsage;
     }
     return run_generated(*args, w, h, lighting, *kind);

@@ -80,6 +80,21 @@ bool write_text(const std::string& path, const std::string& text) {
   return bool(out);
 }
 
+// "box h=59.2 ", "cylinder_standing d=66.0 h=168.0 ", "other h<=80.0 " ("h=?" when the height
+// cannot be measured from the photo).
+std::string solid_flags(const measure::SolidMeasurement& solid, bool height_measured,
+                        LengthUnit unit, int decimals) {
+  const auto number = [&](double mm) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.*f", decimals, from_mm(mm, unit));
+    return std::string(text);
+  };
+  std::string flags = std::string(measure::solid_shape_name(solid.shape)) + " ";
+  if (solid.diameter_mm > 0) flags += "d=" + number(solid.diameter_mm) + " ";
+  if (!height_measured) return flags + "h=? ";
+  return flags + (solid.height_upper_bound ? "h<=" : "h=") + number(solid.height_mm) + " ";
+}
+
 void print_table(const std::string& name, const measure::MeasureReport& r, LengthUnit unit) {
   const char* u = unit_suffix(unit).data();
   std::printf("%s: %s found (confidence %.2f), %zu object(s), method %s\n", name.c_str(),
@@ -96,6 +111,7 @@ void print_table(const std::string& name, const measure::MeasureReport& r, Lengt
     if (o.has_height) flags += o.height_corrected ? "height-corrected " : "has-height ";
     if (o.overhangs_sheet) flags += "overhangs ";
     if (o.touches_image_border) flags += "cut-off ";
+    if (o.solid) flags += solid_flags(*o.solid, o.height_measured, unit, d);
     std::printf("  %3d  %9.*f %9.*f %9.*f %9.*f %9.*f %11.*f %9.*f  %s\n", o.id, d,
                 from_mm(m.length_mm, unit), d, from_mm(m.width_mm, unit), d,
                 from_mm(m.extent_x_mm, unit), d, from_mm(m.extent_y_mm, unit), d,
@@ -110,9 +126,10 @@ RunFn setup_measure(CLI::App& sub) {
   auto args = std::make_shared<MeasureArgs>();
   sub.add_option("images", args->images, "Photos (JPEG, PNG, ...) with the reference in view")
       ->required();
-  sub.add_option("--reference,-r", args->reference,
-                 "a4 (default), a3, a5, letter, legal, card, WxH in mm, or disc:DIAMETER_MM[@POSITION] "
-                 "(POSITION: left, right, top, bottom, top-left, ..., largest, smallest or X,Y)");
+  sub.add_option(
+      "--reference,-r", args->reference,
+      "a4 (default), a3, a5, letter, legal, card, WxH in mm, or disc:DIAMETER_MM[@POSITION] "
+      "(POSITION: left, right, top, bottom, top-left, ..., largest, smallest or X,Y)");
   sub.add_option("--units,-u", args->units, "mm (default), cm or in");
   sub.add_option("--method", args->method,
                  "plane (perspective-correct, default) or bbox (the A4 paper's)");

@@ -94,7 +94,7 @@ int run_synth(const SynthArgs& a) {
   options.allow_light_table = a.light_table;
   const auto kind = synth::parse_scene_kind(a.kind);
   if (!kind) {
-    std::cerr << "camruler synth: --kind must be default or wide.\n";
+    std::cerr << "camruler synth: --kind must be default, wide or solid.\n";
     return kExitUsage;
   }
 
@@ -152,7 +152,8 @@ RunFn setup_synth(CLI::App& sub) {
   sub.add_option("--kind", a->kind,
                  "default, or wide: light and textured tables, coloured light, glare, ID cards, "
                  "pale objects, boxes and cylinders, touching objects, similar coins, objects "
-                 "across an edge or a corner (docs/SYNTH.md)")
+                 "across an edge or a corner; or solid: boxes, standing and lying cylinders "
+                 "of many sizes (docs/SYNTH.md)")
       ->capture_default_str();
   return [a] { return run_synth(*a); };
 }

@@ -57,11 +57,11 @@ TEST(ScoreScene, AMadeUpReport) {
   ReportedScene reported;
   reported.sheet_found = true;
   reported.sheet_corners_px = Corners{kSheet[1], kSheet[2], kSheet[3], kSheet[0]};
-  reported.objects = {{{5, 5}, 54.5, 86.6},  // the card, sides swapped: error (1 + 0.5) / 2
-                      {{2, 2}, 10, 10},      // the card again: split
-                      {{25, 5}, 62, 41},     // the box: (2 + 1) / 2
-                      {{15, 15}, 5, 5},      // between the objects: spurious
-                      {{5, 25}, 20, 20}};    // the truncated one: matched but not scored
+  reported.objects = {{{5, 5}, 54.5, 86.6, {}, ""},  // the card, sides swapped: error (1 + 0.5) / 2
+                      {{2, 2}, 10, 10, {}, ""},      // the card again: split
+                      {{25, 5}, 62, 41, 33.5, "box"},  // the box: (2 + 1) / 2, height 3.5 off
+                      {{15, 15}, 5, 5, {}, ""},        // between the objects: spurious
+                      {{5, 25}, 20, 20, {}, ""}};      // the truncated one: matched but not scored
   const SceneScore s = score_scene(truth, reported);
   EXPECT_TRUE(s.sheet_found);
   ASSERT_TRUE(s.corner_error);
@@ -75,6 +75,12 @@ TEST(ScoreScene, AMadeUpReport) {
   EXPECT_DOUBLE_EQ(s.objects[0].length_mm, 86.6);
   EXPECT_TRUE(s.objects[1].scored && !s.objects[1].flat);
   EXPECT_DOUBLE_EQ(s.objects[1].error_mm, 1.5);
+  EXPECT_DOUBLE_EQ(s.objects[1].length_error_mm, 2);
+  EXPECT_DOUBLE_EQ(s.objects[1].width_error_mm, 1);
+  ASSERT_TRUE(s.objects[1].height_error_mm);
+  EXPECT_DOUBLE_EQ(*s.objects[1].height_error_mm, 3.5);
+  EXPECT_EQ(s.objects[1].reported_shape, "box");
+  EXPECT_FALSE(s.objects[0].height_error_mm);  // no height reported for the card
   EXPECT_FALSE(s.objects[2].scored);
   EXPECT_EQ(s.objects[2].reports, 1);
   EXPECT_FALSE(s.objects[3].scored);
@@ -114,7 +120,7 @@ TEST(ScoreScene, NoSheetLeavesEveryObjectUnmatched) {
   truth.sheet_corners_px = kSheet;
   truth.objects.push_back(square_object(0, 0, 10, 85.6, 54, 0.8));
   ReportedScene reported;  // not found, yet with a stray report
-  reported.objects = {{{5, 5}, 85.6, 54}, {{50, 50}, 1, 1}};
+  reported.objects = {{{5, 5}, 85.6, 54, {}, ""}, {{50, 50}, 1, 1, {}, ""}};
   const SceneScore s = score_scene(truth, reported);
   EXPECT_FALSE(s.sheet_found);
   EXPECT_FALSE(s.corner_error);
@@ -155,6 +161,35 @@ TEST(GroupedTally, GroupsByTextureLightingItsExtrasAndTilt) {
   EXPECT_EQ(tally.by_light_extra.size(), 2u);
   EXPECT_EQ(tally.by_light_extra.at("coloured").scenes, 1);
   EXPECT_EQ(tally.by_light_extra.at("glare").scenes, 1);
+}
+
+}  // namespace
+}  // namespace camruler::eval
+
+namespace camruler::eval {
+namespace {
+
+TEST(SolidShapeTally, LengthWidthAndHeightErrorsPerShape) {
+  SolidShapeTally t;
+  ObjectScore right;
+  right.scored = true, right.reports = 1, right.reported_shape = "box";
+  right.length_error_mm = 1, right.width_error_mm = 0.5, right.height_error_mm = 2;
+  ObjectScore no_height = right;
+  no_height.reported_shape = "other", no_height.height_error_mm.reset();
+  no_height.length_error_mm = 3;
+  ObjectScore missing;
+  missing.scored = true;
+  t.add("box", right);
+  t.add("box", no_height);
+  t.add("box", missing);
+  EXPECT_EQ(t.objects, 3);
+  EXPECT_EQ(t.matched, 2);
+  EXPECT_EQ(t.shape_right, 1);
+  EXPECT_EQ(t.heights, 1);
+  EXPECT_DOUBLE_EQ(t.length_mae_mm(), 2);
+  EXPECT_DOUBLE_EQ(t.width_mae_mm(), 0.5);
+  EXPECT_DOUBLE_EQ(t.height_mae_mm(), 2);
+  EXPECT_TRUE(std::isnan(SolidShapeTally{}.height_mae_mm()));
 }
 
 }  // namespace

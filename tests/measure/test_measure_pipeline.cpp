@@ -105,15 +105,28 @@ TEST(MeasurePipeline, BoxIsFlaggedAndHeightCorrectionRecoversItsFootprint) {
   spec.boxes.push_back(box);
   const auto s = synth::render_scene(spec);
   MeasureOptions mo;
+  mo.measure_solids = false;
   const MeasureReport plain = measure_image(s.bgr, mo);
   ASSERT_TRUE(plain.ok()) << plain.message;
   ASSERT_EQ(plain.objects.size(), 1u);
   EXPECT_TRUE(plain.objects[0].has_height);
+  EXPECT_FALSE(plain.objects[0].solid);
   EXPECT_GT(plain.objects[0].metrics.length_mm, 64.0);  // the silhouette is too long
+  // Measured in 3D from the silhouette alone: the box's own length, width and height.
+  mo.measure_solids = true;
+  const MeasureReport solid = measure_image(s.bgr, mo);
+  ASSERT_EQ(solid.objects.size(), 1u);
+  ASSERT_TRUE(solid.objects[0].solid);
+  EXPECT_EQ(solid.objects[0].solid->shape, SolidShape::kBox);
+  EXPECT_TRUE(solid.objects[0].height_measured);
+  EXPECT_NEAR(solid.objects[0].metrics.length_mm, 60.0, 1.0);
+  EXPECT_NEAR(solid.objects[0].metrics.width_mm, 40.0, 1.0);
+  EXPECT_NEAR(solid.objects[0].solid->height_mm, 40.0, 1.5);
   mo.object_height_mm = 40;
   const MeasureReport corrected = measure_image(s.bgr, mo);
   ASSERT_EQ(corrected.objects.size(), 1u);
   EXPECT_TRUE(corrected.objects[0].height_corrected);
+  EXPECT_FALSE(corrected.objects[0].solid);  // the given height wins
   EXPECT_NEAR(corrected.objects[0].metrics.length_mm, 60.0, 2.0);
   EXPECT_NEAR(corrected.objects[0].metrics.width_mm, 40.0, 2.0);
 }

@@ -34,6 +34,8 @@ struct TrueScene {
 struct ReportedObject {
   cv::Point2d center_px;
   double length_mm = 0, width_mm = 0;
+  std::optional<double> height_mm;  // when the measurement gave one (a box, a cylinder)
+  std::string shape;                // the measurement's 3D shape, "" for none
 };
 
 struct ReportedScene {

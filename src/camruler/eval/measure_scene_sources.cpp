@@ -30,8 +30,14 @@ ReportedScene reported_scene_from_measure(const measure::MeasureReport& report) 
   if (report.sheet) scene.confidence = report.sheet->confidence;
   if (!scene.sheet_found) return scene;
   scene.sheet_corners_px = report.sheet->corners_in_image;
-  for (const measure::ObjectMeasurement& o : report.objects)
-    scene.objects.push_back({o.center_in_image, o.metrics.length_mm, o.metrics.width_mm});
+  for (const measure::ObjectMeasurement& o : report.objects) {
+    ReportedObject r{o.center_in_image, o.metrics.length_mm, o.metrics.width_mm, {}, ""};
+    if (o.solid) {
+      r.shape = measure::solid_shape_name(o.solid->shape);
+      if (o.height_measured && !o.solid->height_upper_bound) r.height_mm = o.solid->height_mm;
+    }
+    scene.objects.push_back(std::move(r));
+  }
   return scene;
 }
 

@@ -66,6 +66,11 @@ SceneScore score_scene(const TrueScene& truth, const ReportedScene& reported) {
     const ReportedObject& rep = reported.objects[r];
     o.error_mm = footprint_error_mm(rep.length_mm, rep.width_mm, t.length_mm, t.width_mm);
     std::tie(o.length_mm, o.width_mm) = long_short(rep.length_mm, rep.width_mm);
+    const auto [tl, tw] = long_short(t.length_mm, t.width_mm);
+    o.length_error_mm = std::abs(o.length_mm - tl);
+    o.width_error_mm = std::abs(o.width_mm - tw);
+    if (rep.height_mm) o.height_error_mm = std::abs(*rep.height_mm - t.height_mm);
+    o.reported_shape = rep.shape;
   }
   return score;
 }

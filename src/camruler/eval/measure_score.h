@@ -14,6 +14,7 @@
 
 #include <limits>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace camruler::eval {
@@ -37,7 +38,10 @@ struct ObjectScore {
   int reports = 0;  // reports matched to this object (more than one: split)
   // Of the first matched report, in report order; NaN when unmatched.
   double error_mm = std::numeric_limits<double>::quiet_NaN();
-  double length_mm = 0, width_mm = 0;  // that report, long side first
+  double length_mm = 0, width_mm = 0;              // that report, long side first
+  double length_error_mm = 0, width_error_mm = 0;  // |error| of each side, sorted long/short
+  std::optional<double> height_error_mm;           // |error| when the report gave a height
+  std::string reported_shape;
 };
 
 struct SceneScore {

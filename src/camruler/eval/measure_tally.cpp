@@ -33,6 +33,28 @@ double MeasureTally::solid_mae_mm() const {
   return solid_matched ? solid_error_sum_mm / solid_matched : std::nan("");
 }
 
+void SolidShapeTally::add(const std::string& true_shape, const ObjectScore& o) {
+  ++objects;
+  if (o.reports == 0) return;
+  ++matched;
+  shape_right += o.reported_shape == true_shape;
+  length_error_sum_mm += o.length_error_mm;
+  width_error_sum_mm += o.width_error_mm;
+  if (o.height_error_mm) ++heights, height_error_sum_mm += *o.height_error_mm;
+}
+
+double SolidShapeTally::length_mae_mm() const {
+  return matched ? length_error_sum_mm / matched : std::nan("");
+}
+
+double SolidShapeTally::width_mae_mm() const {
+  return matched ? width_error_sum_mm / matched : std::nan("");
+}
+
+double SolidShapeTally::height_mae_mm() const {
+  return heights ? height_error_sum_mm / heights : std::nan("");
+}
+
 std::string tilt_band(double tilt_deg) {
   if (tilt_deg <= 10) return "0-10";
   if (tilt_deg <= 30) return "10-30";
@@ -51,6 +73,10 @@ void GroupedTally::add(const TrueScene& truth, const SceneScore& score) {
     at = next;
   }
   by_tilt[tilt_band(truth.tilt_deg)].add(score);
+  for (size_t i = 0; i < score.objects.size() && i < truth.objects.size(); ++i) {
+    const ObjectScore& o = score.objects[i];
+    if (o.scored && !o.flat) solid_by_shape[truth.objects[i].shape].add(truth.objects[i].shape, o);
+  }
 }
 
 }  // namespace camruler::eval

@@ -28,6 +28,18 @@ struct MeasureTally {
   double solid_mae_mm() const;  // footprint error of 3D objects
 };
 
+// Length, width and height errors of the 3D objects of one true shape.
+struct SolidShapeTally {
+  int objects = 0, matched = 0;
+  int heights = 0;      // matched objects whose report gave a height
+  int shape_right = 0;  // matched objects reported with their true shape
+  double length_error_sum_mm = 0, width_error_sum_mm = 0, height_error_sum_mm = 0;
+  void add(const std::string& true_shape, const ObjectScore& score);
+  double length_mae_mm() const;  // NaN when nothing was matched
+  double width_mae_mm() const;
+  double height_mae_mm() const;  // NaN when no height was reported
+};
+
 // "0-10", "10-30", "30-50" or "50+" degrees (a band holds its upper bound).
 // A lighting name may carry extras after '+' ("dim+coloured+glare"): scenes are grouped by the
 // base condition and, separately, by each extra.
@@ -36,6 +48,7 @@ std::string tilt_band(double tilt_deg);
 struct GroupedTally {
   MeasureTally all;
   std::map<std::string, MeasureTally> by_texture, by_lighting, by_light_extra, by_tilt;
+  std::map<std::string, SolidShapeTally> solid_by_shape;  // scored objects taller than 2 mm
   void add(const TrueScene& truth, const SceneScore& score);
 };
 

@@ -41,6 +41,14 @@ std::string tally_summary_text(const GroupedTally& tally, const std::string& tit
   for (const auto& [name, t] : tally.by_lighting) out += group_row("lighting", name, t);
   for (const auto& [name, t] : tally.by_light_extra) out += group_row("light", name, t);
   for (const auto& [name, t] : tally.by_tilt) out += group_row("tilt", name + " deg", t);
+  if (!tally.solid_by_shape.empty())
+    out += formatted("\n  %-20s %9s %7s %8s %8s %8s %8s\n", "3D objects by shape", "matched",
+                     "shape", "L MAE", "W MAE", "H MAE", "heights");
+  for (const auto& [name, t] : tally.solid_by_shape)
+    out += formatted("  %-20s %9s %7s %8.2f %8.2f %8.2f %8s\n", name.c_str(),
+                     ratio(t.matched, t.objects).c_str(), ratio(t.shape_right, t.matched).c_str(),
+                     t.length_mae_mm(), t.width_mae_mm(), t.height_mae_mm(),
+                     ratio(t.heights, t.matched).c_str());
   return out;
 }
 
@@ -65,6 +73,11 @@ std::string scene_score_text(const TrueScene& truth, const ReportedScene& report
       out += " MISSING";
     else
       out += formatted("->%.1fx%.1f(%d)", s.length_mm, s.width_mm, s.reports);
+    if (!s.flat && s.reports > 0) {
+      out += " H" + (s.height_error_mm ? formatted("%.0f err %.1f", t.height_mm, *s.height_error_mm)
+                                       : formatted("%.0f -", t.height_mm));
+      if (!s.reported_shape.empty()) out += " as " + s.reported_shape;
+    }
   }
   out += formatted("  spurious=%d\n", score.spurious);
   return out;

@@ -43,6 +43,27 @@ const char* failure_code(measure::MeasureFailure f) {
   return "error";
 }
 
+// The 3D measurement of an object with height (docs/CLI.md, "solid").
+json solid_to_json(const measure::SolidMeasurement& solid, bool height_measured, double u,
+                   double step) {
+  json footprint = json::array();
+  for (const auto& p : solid.footprint_in_sheet) footprint.push_back(point(p, u, step));
+  json j = {{"shape", measure::solid_shape_name(solid.shape)},
+            {"length", round_to(solid.length_mm / u, step)},
+            {"width", round_to(solid.width_mm / u, step)},
+            {"height", height_measured ? json(round_to(solid.height_mm / u, step)) : json(nullptr)},
+            {"height_measured", height_measured},
+            {"height_upper_bound", solid.height_upper_bound},
+            {"fit_rms_px", round_to(solid.rms_px, 0.01)}};
+  if (solid.diameter_mm > 0) j["diameter"] = round_to(solid.diameter_mm / u, step);
+  if (solid.shape != measure::SolidShape::kOther) {
+    j["yaw_deg"] = round_to(solid.yaw_deg, 0.01);
+    j["center_sheet"] = point(solid.center_in_sheet, u, step);
+    j["footprint_sheet"] = footprint;
+  }
+  return j;
+}
+
 }  // namespace
 
 nlohmann::json measure_report_to_json(const measure::MeasureReport& report, LengthUnit unit,
@@ -113,6 +134,7 @@ nlohmann::json measure_report_to_json(const measure::MeasureReport& report, Leng
                        {"score", round_to(o.score, 0.001)},
                        {"source", measure::object_source_name(o.source)}});
     if (o.source == measure::ObjectSource::kBox) objects.back()["box"] = o.box_index;
+    if (o.solid) objects.back()["solid"] = solid_to_json(*o.solid, o.height_measured, u, step);
   }
   j["objects"] = objects;
   j["notes"] = report.notes;

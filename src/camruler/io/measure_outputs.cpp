@@ -80,8 +80,15 @@ std::string measure_svg(const measure::MeasureReport& report) {
     s << "  <rect id=\"reference\" x=\"0\" y=\"0\" width=\"" << fmt(w) << "\" height=\"" << fmt(h)
       << "\" fill=\"none\" stroke=\"#999\" stroke-width=\"0.3\" stroke-dasharray=\"2 2\"/>\n";
   for (const auto& o : report.objects) {
-    s << "  <path id=\"object-" << o.id
-      << "\" fill=\"none\" stroke=\"#000\" stroke-width=\"0.2\" d=\"";
+    s << "  <path id=\"object-" << o.id << '"';
+    // A solid's outline is its footprint (where it stands on the sheet), its height an attribute.
+    if (o.solid) {
+      s << " data-shape=\"" << measure::solid_shape_name(o.solid->shape) << '"';
+      if (o.height_measured)
+        s << (o.solid->height_upper_bound ? " data-height-at-most-mm=\"" : " data-height-mm=\"")
+          << fmt(o.solid->height_mm, 2) << '"';
+    }
+    s << " fill=\"none\" stroke=\"#000\" stroke-width=\"0.2\" d=\"";
     for (size_t i = 0; i < o.outline_in_sheet.size(); ++i)
       s << (i ? " L" : "M") << fmt(o.outline_in_sheet[i].x, 3) << ','
         << fmt(o.outline_in_sheet[i].y, 3);
@@ -90,6 +97,19 @@ std::string measure_svg(const measure::MeasureReport& report) {
   s << "</svg>\n";
   return s.str();
 }
+
+namespace {
+
+// The fitted box's edges or the cylinder's rims, in the photo.
+void draw_solid(cv::Mat& out, const measure::SolidMeasurement& solid, int thick) {
+  for (const auto& line : solid.wireframe_in_image) {
+    std::vector<cv::Point> pts;
+    for (const auto& p : line) pts.emplace_back(p);
+    cv::polylines(out, pts, false, cv::Scalar(200, 0, 200), thick, cv::LINE_AA);
+  }
+}
+
+}  // namespace
 
 cv::Mat annotate_measurements(const cv::Mat& bgr, const measure::MeasureReport& report,
                               LengthUnit unit) {
@@ -127,10 +147,16 @@ cv::Mat annotate_measurements(const cv::Mat& bgr, const measure::MeasureReport& 
     label.append(std::to_string(o.id))
         .append(" ")
         .append(fmt(from_mm(o.metrics.length_mm, unit), d));
-    label.append(" x ")
-        .append(fmt(from_mm(o.metrics.width_mm, unit), d))
-        .append(" ")
-        .append(suffix);
+    label.append(" x ").append(fmt(from_mm(o.metrics.width_mm, unit), d));
+    if (o.solid) {
+      draw_solid(out, *o.solid, thick);
+      if (o.height_measured)
+        label.append(o.solid->height_upper_bound ? " x <=" : " x ")
+            .append(fmt(from_mm(o.solid->height_mm, unit), d));
+      else
+        label.append(" x ?");
+    }
+    label.append(" ").append(suffix);
     const cv::Point at(int(o.bbox_in_image.x), int(o.bbox_in_image.y - 8 * s));
     cv::putText(out, label, at, cv::FONT_HERSHEY_SIMPLEX, 0.6 * s, cv::Scalar(255, 255, 255),
                 thick + 2, cv::LINE_AA);

@@ -16,6 +16,10 @@
 namespace camruler::measure {
 namespace {
 
+// Focal length assumed without EXIF or a tilted sheet, as a share of the image's long side (a
+// phone's main camera is 0.75-0.9).
+constexpr double kAssumedFocalShare = 0.9;
+
 MeasureFailure to_measure_failure(SheetFailure f) {
   switch (f) {
     case SheetFailure::kNone:
@@ -157,6 +161,47 @@ SheetDetection sheet_from_given_corners(const std::array<cv::Point2d, 4>& corner
   return sheet;
 }
 
+solid::PosedCamera sheet_camera(const PlanePose& pose, const cv::Matx33d& K) {
+  return {K,
+          pose.rotation_cam_from_plane,
+          pose.translation_cam_from_plane,
+          {},
+          solid::camera_side_sign(pose.rotation_cam_from_plane, pose.translation_cam_from_plane)};
+}
+
+// The object's 3D shape from its silhouette: a box or a cylinder replaces its footprint by the
+// model's; another shape keeps it, with an upper bound on its height.
+void measure_in_3d(const cv::Mat& bgr, ObjectMeasurement& o, const SheetDetection& sheet,
+                   const solid::PosedCamera& camera, bool focal_known) {
+  auto solid = measure_solid(bgr, o.contour_in_image, sheet.sheet_from_image, camera, {});
+  if (!solid) return;
+  o.height_measured = focal_known;
+  if (solid->shape != SolidShape::kOther) {
+    o.outline_in_sheet = solid->footprint_in_sheet;
+    o.metrics = compute_shape_metrics(o.outline_in_sheet);
+    o.metrics.length_mm = solid->length_mm;
+    o.metrics.width_mm = solid->width_mm;
+  }
+  o.solid = std::move(solid);
+}
+
+void add_solid_notes(MeasureReport& report) {
+  bool unmeasured = false, bounded = false;
+  for (const auto& o : report.objects) {
+    unmeasured |= o.solid && !o.height_measured;
+    bounded |= o.solid && o.solid->shape == SolidShape::kOther;
+  }
+  if (unmeasured)
+    report.notes.push_back(
+        "the sheet is seen nearly straight from above and the photo has no focal length: the "
+        "height of objects cannot be measured from this photo (their footprint can); take one "
+        "at 20-40 degrees from straight down");
+  if (bounded)
+    report.notes.push_back(
+        "objects of shape \"other\" are neither box nor cylinder: their size is the silhouette "
+        "footprint and their height an upper bound");
+}
+
 // Every point `stride`-th point, so that at most `limit` remain.
 void thin_evenly(std::vector<cv::Point2d>& points, size_t limit) {
   if (points.size() <= limit) return;
@@ -240,6 +285,9 @@ void scale_report_pixels(MeasureReport& report, double factor, cv::Size original
     o.bbox_in_image = cv::Rect2d(o.bbox_in_image.x * factor, o.bbox_in_image.y * factor,
                                  o.bbox_in_image.width * factor, o.bbox_in_image.height * factor);
     o.center_in_image *= factor;
+    if (o.solid)
+      for (auto& line : o.solid->wireframe_in_image)
+        for (auto& p : line) p *= factor;
   }
 }
 
@@ -333,22 +381,18 @@ MeasureReport measure_image(const cv::Mat& bgr, const MeasureOptions& options) {
   std::vector<SegmentedObject> segmented =
       segment_objects(bgr, sheet.sheet_from_image, options.reference, seg);
 
-  // Camera for the height correction: focal from the user (EXIF), else from the sheet.
+  // Camera for the height correction and the solid fits: focal from the user (EXIF), else from
+  // the sheet; without either, an assumed one (footprints hold, heights do not).
   const cv::Point2d principal(bgr.cols / 2.0, bgr.rows / 2.0);
-  std::optional<double> focal = options.focal_px ? options.focal_px : sheet.focal_px;
-  std::optional<PlanePose> pose;
-  cv::Matx33d K = cv::Matx33d::eye();
-  if (options.object_height_mm) {
-    if (!focal) {
-      focal = 0.9 * std::max(bgr.cols, bgr.rows);
-      report.notes.push_back(
-          "focal length unknown (sheet seen nearly straight on, no EXIF): assumed 0.9 x image "
-          "width "
-          "for the height correction; the correction is small in such views");
-    }
-    K = cv::Matx33d(*focal, 0, principal.x, 0, *focal, principal.y, 0, 0, 1);
-    pose = pose_from_homography(image_from_sheet.matrix(), K);
-  }
+  const std::optional<double> known_focal = options.focal_px ? options.focal_px : sheet.focal_px;
+  const double focal = known_focal.value_or(kAssumedFocalShare * std::max(bgr.cols, bgr.rows));
+  const cv::Matx33d K(focal, 0, principal.x, 0, focal, principal.y, 0, 0, 1);
+  const std::optional<PlanePose> pose = pose_from_homography(image_from_sheet.matrix(), K);
+  if (options.object_height_mm && !known_focal)
+    report.notes.push_back(
+        "focal length unknown (sheet seen nearly straight on, no EXIF): assumed 0.9 x image "
+        "width "
+        "for the height correction; the correction is small in such views");
 
   for (SegmentedObject& s : segmented) {
     ObjectMeasurement o;
@@ -367,6 +411,9 @@ MeasureReport measure_image(const cv::Mat& bgr, const MeasureOptions& options) {
       o.height_corrected = true;
     }
     o.metrics = compute_shape_metrics(o.outline_in_sheet);
+    if (o.has_height && !o.height_corrected && pose && options.measure_solids &&
+        options.method == MeasureMethod::kPlane)
+      measure_in_3d(bgr, o, sheet, sheet_camera(*pose, K), known_focal.has_value());
     o.center_in_sheet = o.metrics.centroid_mm;
     o.center_in_image = image_from_sheet(o.center_in_sheet);
     if (options.method == MeasureMethod::kBbox) apply_bbox_method(sheet, options.reference, o);
@@ -385,8 +432,10 @@ MeasureReport measure_image(const cv::Mat& bgr, const MeasureOptions& options) {
     report.notes.push_back(
         "bbox method (the A4 paper): axis-aligned boxes and per-axis scale "
         "factors; valid only for a sheet square to the image, seen from above");
+  add_solid_notes(report);
   bool any_height = false;
-  for (const auto& o : report.objects) any_height |= o.has_height && !o.height_corrected;
+  for (const auto& o : report.objects)
+    any_height |= o.has_height && !o.height_corrected && !o.solid;
   if (any_height)
     report.notes.push_back(
         "objects flagged has_height look three-dimensional: their size is the "

@@ -10,6 +10,7 @@
 #include "camruler/core/reference_spec.h"
 #include "camruler/core/shape_metrics.h"
 #include "camruler/measure/sheet_detector.h"
+#include "camruler/measure/solid_object.h"
 
 #include <opencv2/core.hpp>
 
@@ -36,6 +37,7 @@ struct MeasureOptions {
   double min_confidence = 0.60;            // reference gate
   std::optional<double> object_height_mm;  // corrects the footprint of objects with height
   std::optional<double> focal_px;          // e.g. from EXIF; else estimated from the sheet
+  bool measure_solids = true;              // fit boxes and cylinders to objects with height
   double min_object_area_mm2 = 15.0;       // smaller blobs are ignored as dirt
   // Boxes (photo px as measured, see photo_px_per_px) around objects on the reference's plane,
   // on or beside the sheet: each is segmented inside its box and measured (at most kMaxBoxes).
@@ -89,6 +91,10 @@ struct ObjectMeasurement {
   double score = 1.0;                         // detector confidence, 1 for model-free
   ObjectSource source = ObjectSource::kSegmented;
   int box_index = 0;  // kBox: which of options.object_boxes_in_image, 1-based
+  // An object with height measured in 3D (box, cylinder) or flagged as another shape with an
+  // upper bound on its height; metrics and outline_in_sheet are then its footprint.
+  std::optional<SolidMeasurement> solid;
+  bool height_measured = false;  // solid's height is known (false: the focal length is not)
 };
 
 enum class MeasureFailure {

@@ -192,6 +192,12 @@ class ItemBuilder {
     }
   }
 
+  // For solid scenes: a box (0), a standing (1) or a lying cylinder (2) of any size.
+  void add_solid(int which) {
+    if (which == 0) return box(true);
+    cylinder(which == 2, true);
+  }
+
  private:
   Poly to_world(const Poly& local, double angle, const cv::Point2d& center) const {
     Poly out;
@@ -247,8 +253,12 @@ class ItemBuilder {
     return object_colour(draw_);
   }
 
-  void box() {
-    const double l = draw_.uniform(35, 100), w = draw_.uniform(25, l), h = draw_.uniform(10, 60);
+  // A box of the wide scenes' sizes, or (`solid_sizes`) of every size a box on an A4 sheet has:
+  // a matchbox to a shoe box, a card-thin lid to a tall carton.
+  void box(bool solid_sizes = false) {
+    const double l = solid_sizes ? draw_.uniform(25, 150) : draw_.uniform(35, 100);
+    const double w = solid_sizes ? draw_.uniform(20, std::min(l, 100.0)) : draw_.uniform(25, l);
+    const double h = solid_sizes ? draw_.uniform(5, 120) : draw_.uniform(10, 60);
     cv::Point2d c;
     double angle;
     if (!placer_.place(rectangle(l, w), Where::kInside, c, angle)) return;
@@ -260,12 +270,20 @@ class ItemBuilder {
     scene_.boxes.push_back(b);
   }
 
-  void cylinder(bool lying) {
+  // A cylinder of the wide scenes' sizes, or (`solid_sizes`) from a pen to a roll lying, from a
+  // jar lid (about 1 cm tall) to a bottle standing.
+  void cylinder(bool lying, bool solid_sizes = false) {
     CylinderObject cyl;
     cyl.lying = lying;
-    cyl.diameter_mm = lying ? draw_.uniform(10, 50) : draw_.uniform(30, 80);
-    cyl.length_mm =
-        lying ? draw_.uniform(std::max(40.0, 1.5 * cyl.diameter_mm), 160) : draw_.uniform(40, 120);
+    if (solid_sizes) {
+      cyl.diameter_mm = lying ? draw_.uniform(8, 70) : draw_.uniform(20, 125);
+      cyl.length_mm = lying ? draw_.uniform(std::max(40.0, 1.5 * cyl.diameter_mm), 200)
+                            : (draw_.chance(0.25) ? draw_.uniform(8, 20) : draw_.uniform(30, 180));
+    } else {
+      cyl.diameter_mm = lying ? draw_.uniform(10, 50) : draw_.uniform(30, 80);
+      cyl.length_mm = lying ? draw_.uniform(std::max(40.0, 1.5 * cyl.diameter_mm), 160)
+                            : draw_.uniform(40, 120);
+    }
     const Poly local = lying ? rectangle(cyl.length_mm, cyl.diameter_mm)
                              : ellipse_outline(cyl.diameter_mm / 2, cyl.diameter_mm / 2, 90);
     cv::Point2d c;
@@ -352,13 +370,38 @@ void draw_table_and_light(Draw& draw, SceneSpec& scene) {
 }  // namespace
 
 const char* scene_kind_name(SceneKind kind) {
-  return kind == SceneKind::kWide ? "wide" : "default";
+  switch (kind) {
+    case SceneKind::kWide:
+      return "wide";
+    case SceneKind::kSolid:
+      return "solid";
+    case SceneKind::kDefault:
+      break;
+  }
+  return "default";
 }
 
 std::optional<SceneKind> parse_scene_kind(const std::string& name) {
   if (name == "default") return SceneKind::kDefault;
   if (name == "wide") return SceneKind::kWide;
+  if (name == "solid") return SceneKind::kSolid;
   return std::nullopt;
+}
+
+SceneSpec solid_scene(const RandomSceneOptions& options, uint64_t seed) {
+  RandomSceneOptions base = options;
+  base.min_flat_objects = base.max_flat_objects = 0;
+  base.max_boxes = 0;
+  base.allow_overhang = false;
+  base.allow_light_table = false;
+  SceneSpec scene = random_scene(base, seed);
+  const ReferenceSpec& ref = scene.sheets.front().spec;
+  if (ref.is_disc() || ref.short_mm < 140) return random_scene(options, seed);  // no room on it
+  Draw draw(seed ^ 0x534f4c49ull);  // a second stream: the first one placed camera and sheet
+  ItemBuilder builder(draw, scene);
+  const int n = draw.integer(1, 3);
+  for (int i = 0; i < n; ++i) builder.add_solid(draw.integer(0, 2));
+  return scene;
 }
 
 SceneSpec wide_scene(const RandomSceneOptions& options, uint64_t seed) {
@@ -379,7 +422,15 @@ SceneSpec wide_scene(const RandomSceneOptions& options, uint64_t seed) {
 }
 
 SceneSpec scene_of_kind(SceneKind kind, const RandomSceneOptions& options, uint64_t seed) {
-  return kind == SceneKind::kWide ? wide_scene(options, seed) : random_scene(options, seed);
+  switch (kind) {
+    case SceneKind::kWide:
+      return wide_scene(options, seed);
+    case SceneKind::kSolid:
+      return solid_scene(options, seed);
+    case SceneKind::kDefault:
+      break;
+  }
+  return random_scene(options, seed);
 }
 
 }  // namespace camruler::synth

@@ -18,13 +18,16 @@
 
 namespace camruler::synth {
 
-enum class SceneKind { kDefault, kWide };
+// kSolid: one to three boxes, standing and lying cylinders of many sizes and colours on the
+// sheet (with their cast shadows), nothing flat: for scoring three-dimensional measurement.
+enum class SceneKind { kDefault, kWide, kSolid };
 const char* scene_kind_name(SceneKind kind);
 std::optional<SceneKind> parse_scene_kind(const std::string& name);
 
 SceneSpec wide_scene(const RandomSceneOptions& options, uint64_t seed);
+SceneSpec solid_scene(const RandomSceneOptions& options, uint64_t seed);
 
-// random_scene or wide_scene.
+// random_scene, wide_scene or solid_scene.
 SceneSpec scene_of_kind(SceneKind kind, const RandomSceneOptions& options, uint64_t seed);
 
 }  // namespace camruler::synth
