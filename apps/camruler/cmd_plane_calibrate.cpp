@@ -34,6 +34,7 @@ struct PlaneCalibrateArgs {
   std::string annotate;
   bool keep_background = false;
   bool no_fallback = false;
+  bool exhaustive = false;
 };
 
 int run_plane_calibrate(const PlaneCalibrateArgs& a) {
@@ -65,6 +66,7 @@ int run_plane_calibrate(const PlaneCalibrateArgs& a) {
   options.finder = *finder;
   options.x_clockwise = !a.ccw;
   options.fall_back = !a.no_fallback;
+  options.exhaustive_search = a.exhaustive;
   if (!a.calib.empty()) {
     auto intrinsics = io::read_camera_intrinsics(a.calib);
     if (auto* e = std::get_if<std::string>(&intrinsics)) {
@@ -81,7 +83,12 @@ int run_plane_calibrate(const PlaneCalibrateArgs& a) {
   const cv::Mat& bgr = std::get<cv::Mat>(loaded);
   plane::BoardCalibrationReport report = plane::calibrate_board(bgr, board, options);
   if (!report.calibration) {
-    std::cerr << me << report.reason << ".\n";
+    std::cerr << me << report.reason << "."
+              << (a.exhaustive || a.no_fallback || report.reason.find("no checkerboard") != 0
+                      ? ""
+                      : " --exhaustive also tries OpenCV's classic finder at full resolution "
+                        "(can take minutes on a large photo).")
+              << "\n";
     return report.reason.find("image size") != std::string::npos ? kExitInput : kExitNoReference;
   }
   plane::PlaneCalibration& c = *report.calibration;
@@ -163,6 +170,9 @@ RunFn setup_plane_calibrate(CLI::App& sub) {
                  "hough (the paper's); the others follow where it fails");
   sub.add_flag("--no-fallback", args->no_fallback,
                "Only the --finder, on the reduced copy: no other finder, no full resolution");
+  sub.add_flag("--exhaustive", args->exhaustive,
+               "Where the other finders fail, also OpenCV's classic finder at full resolution "
+               "(finds every board a plain OpenCV call finds; can take minutes on a large photo)");
   sub.add_option("-o,--out", args->out, "Write the calibration here (YAML, or XML by extension)");
   sub.add_option("--json", args->json, "Write the calibration summary as JSON");
   sub.add_option("--annotate", args->annotate, "Write the photo with corners and axes drawn");

@@ -105,12 +105,21 @@ TEST(BoardSearch, WithoutABoardEveryStepIsTriedOnceAndNoneFinds) {
   options.search_max_side_px = 400;
   const BoardSearch search = search_board(blank, {8, 6, 25}, options);
   EXPECT_FALSE(search.corners);
-  // SB and classic on the reduced copy and at full resolution, and the Hough finder.
-  ASSERT_EQ(search.attempts.size(), 5u);
+  // SB and classic on the reduced copy, SB at full resolution, the Hough finder.
+  ASSERT_EQ(search.attempts.size(), 4u);
   for (size_t i = 0; i < search.attempts.size(); ++i)
     for (size_t j = i + 1; j < search.attempts.size(); ++j)
       EXPECT_FALSE(search.attempts[i].finder == search.attempts[j].finder &&
                    search.attempts[i].searched_side_px == search.attempts[j].searched_side_px);
+  // Exhaustive: the classic finder at full resolution too.
+  options.exhaustive = true;
+  const BoardSearch exhaustive = search_board(blank, {8, 6, 25}, options);
+  ASSERT_EQ(exhaustive.attempts.size(), 5u);
+  EXPECT_EQ(exhaustive.attempts.back().finder, BoardFinder::kOpenCvClassic);
+  EXPECT_EQ(exhaustive.attempts.back().searched_side_px, blank.cols);
+  // Images larger than full_max_side_px are searched at that size, not whole.
+  options.full_max_side_px = 600;
+  EXPECT_EQ(search_board(blank, {8, 6, 25}, options).attempts.back().searched_side_px, 600);
   // An image no larger than the reduced copy has no separate full-resolution steps.
   EXPECT_EQ(search_board(blank, {8, 6, 25}, {}).attempts.size(), 3u);
 }

@@ -171,6 +171,7 @@ BoardCalibrationReport calibrate_board(const cv::Mat& bgr, const BoardSpec& boar
   search_options.first = options.finder;
   search_options.search_max_side_px = options.search_max_side_px;
   search_options.fall_back = options.fall_back;
+  search_options.exhaustive = options.exhaustive_search;
   BoardSearch search = search_board(bgr, board, search_options);
   report.attempts = search.attempts;
   const auto& found = search.corners;

@@ -86,6 +86,7 @@ struct BoardCalibrationOptions {
   // When the first finder fails on the reduced copy, try the other finders and the full
   // resolution image before giving up (board_search.h); false: only the first finder.
   bool fall_back = true;
+  bool exhaustive_search = false;  // BoardSearchOptions::exhaustive: slow where it fails
   OriginCorner origin = OriginCorner::kTopLeft;
   bool x_clockwise = true;
   // The search runs on a copy reduced to at most this many pixels on its longer side (bounds

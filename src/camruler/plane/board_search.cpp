@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <climits>
 #include <cmath>
 
 namespace camruler::plane {
@@ -112,11 +111,13 @@ struct Step {
 };
 
 // Cheapest first: the reduced copy, then SB at full resolution (its time grows with the
-// pixels), the Hough finder, and last the classic finder at full resolution, which can take
-// many seconds on a large textured image where a board of another size or a partly covered
-// board keeps its quick check passing.
+// pixels), the Hough finder; the classic finder at full resolution only when asked for, since
+// its time is unbounded in practice: where its quick check passes (a board of another size, a
+// partly covered board, or only skin or wood texture at high resolution), it can search for
+// minutes on a large photo.
 std::vector<Step> search_steps(const BoardSearchOptions& o, int image_side) {
   const int reduced = std::max(1, o.search_max_side_px);
+  const int full = std::max(reduced, o.full_max_side_px);
   std::vector<Step> steps{{o.first, reduced}};
   if (!o.fall_back) return steps;
   auto add = [&](BoardFinder finder, int side) {
@@ -127,9 +128,9 @@ std::vector<Step> search_steps(const BoardSearchOptions& o, int image_side) {
   };
   add(BoardFinder::kOpenCvSB, reduced);
   add(BoardFinder::kOpenCvClassic, reduced);
-  add(BoardFinder::kOpenCvSB, INT_MAX);
+  add(BoardFinder::kOpenCvSB, full);
   add(BoardFinder::kHough, reduced);
-  add(BoardFinder::kOpenCvClassic, INT_MAX);
+  if (o.exhaustive) add(BoardFinder::kOpenCvClassic, full);
   return steps;
 }
 

@@ -5,11 +5,12 @@
 //   1. the requested finder on the reduced copy, then the other OpenCV finder on it;
 //   2. findChessboardCornersSB on the full-resolution image;
 //   3. the Hough-line finder (hough_board_finder.h) on the reduced copy;
-//   4. findChessboardCorners on the full-resolution image.
-// At full resolution each OpenCV finder runs with OpenCV's default flags, so the search finds
-// every board that a plain call of either finds. A photo without the board costs all steps
-// (seconds on a large image): callers that expect the board to be hidden often can pass
-// fall_back = false.
+//   4. only when `exhaustive`: findChessboardCorners on the full-resolution image.
+// At full resolution each OpenCV finder runs with OpenCV's default flags, so the exhaustive
+// search finds every board that a plain call of either finds. Without step 4 a photo without
+// the board costs a few seconds on a large image; step 4 can cost minutes there (the classic
+// finder's quick check passes on a partly covered board, or on texture at high resolution, and
+// its search then grows fast with the pixels), so it is for a user who asks for it.
 //
 // Why each step: the reduced copy bounds the time of an easy photo, but a board that fills only
 // a small part of a large image has squares too small to find there; SB fails where a specular
@@ -33,7 +34,11 @@ namespace camruler::plane {
 struct BoardSearchOptions {
   BoardFinder first = BoardFinder::kOpenCvSB;
   int search_max_side_px = 1280;  // longer side of the reduced copy searched first
-  bool fall_back = true;          // false: only the first finder, on the reduced copy
+  // "Full resolution" up to this longer side (12 MP photos are searched whole); larger images
+  // are reduced to it, which bounds the memory SB takes.
+  int full_max_side_px = 4096;
+  bool fall_back = true;    // false: only the first finder, on the reduced copy
+  bool exhaustive = false;  // also the classic finder at full resolution (slow, see above)
 };
 
 struct BoardSearchAttempt {
