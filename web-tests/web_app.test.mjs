@@ -8,9 +8,11 @@
 // the truth, measures a known distance (the sheet's short side) with the ruler by clicks, taps
 // and drags, changes units, removes and restores objects, boxes an object, downloads every
 // format, refuses files that are no photo, checks that every message names the page's own
-// controls, measures the real photos of ../shared when it is there (checks that need it are
-// reported as skipped otherwise), saves screenshots, and stops the server with SIGTERM (exit 0).
-// The checks are tagged with the item of the web app's issue they cover: [1] ... [10].
+// controls, boxes an object beside the sheet, clicks (taps) the coin that is the reference among
+// several, measures the real photos of ../shared when it is there (checks that need it are
+// reported as skipped otherwise), saves screenshots (with --docs-img DIR, also the two views of
+// docs/WEB_APP.md), and stops the server with SIGTERM (exit 0).
+// The checks are tagged with the item of the web app's issue they cover: [1] ... [11].
 // Exit codes: 0 passed, 1 failed, 77 skipped (what is missing is printed).
 import { spawn, spawnSync, execFileSync } from 'node:child_process';
 import fs from 'node:fs';
@@ -18,6 +20,7 @@ import os from 'node:os';
 import path from 'node:path';
 import zlib from 'node:zlib';
 import { fileURLToPath } from 'node:url';
+import { SIGNATURE as PNG_SIGNATURE, chunk as pngChunk, writePalettePng } from './png_palette.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const args = Object.fromEntries(process.argv.slice(2).reduce((acc, a, i, all) => {
@@ -28,8 +31,8 @@ const camruler = path.resolve(args.camruler || path.join(here, '..', 'build', 'c
 const chromiumPath = args.chromium || '/usr/bin/chromium';
 const outDir = path.resolve(args.out || path.join(here, '..', 'build', 'test-output', 'web'));
 const sharedDir = path.resolve(args.shared || path.join(here, '..', '..', 'shared'));
-// --docs-img DIR: also write the desktop and phone views of the generated scene's result there
-// (docs/img, the screenshots in docs/WEB_APP.md).
+// --docs-img DIR: also write the desktop and phone views of the generated scene's result there,
+// in fewer bytes (docs/img: the screenshots in docs/WEB_APP.md).
 const docsImgDir = args['docs-img'] ? path.resolve(args['docs-img']) : null;
 
 function skip(why) {
@@ -58,25 +61,12 @@ function skipCheck(name, why) {
 
 // A plain grey PNG made here: a photo without any sheet.
 function greyPng(width, height) {
-  const crcTable = Array.from({ length: 256 }, (_, n) => {
-    let c = n;
-    for (let k = 0; k < 8; k++) c = c & 1 ? 0xedb88320 ^ (c >>> 1) : c >>> 1;
-    return c >>> 0;
-  });
-  const crc = (buf) => { let c = 0xffffffff; for (const b of buf) c = crcTable[(c ^ b) & 0xff] ^ (c >>> 8); return (c ^ 0xffffffff) >>> 0; };
-  const chunk = (type, data) => {
-    const len = Buffer.alloc(4); len.writeUInt32BE(data.length);
-    const td = Buffer.concat([Buffer.from(type), data]);
-    const c = Buffer.alloc(4); c.writeUInt32BE(crc(td));
-    return Buffer.concat([len, td, c]);
-  };
   const ihdr = Buffer.alloc(13);
   ihdr.writeUInt32BE(width, 0); ihdr.writeUInt32BE(height, 4);
-  ihdr[8] = 8; ihdr[9] = 2; ihdr[10] = 0; ihdr[11] = 0; ihdr[12] = 0;
+  ihdr[8] = 8; ihdr[9] = 2;  // 8-bit RGB
   const row = Buffer.alloc(1 + width * 3, 120); row[0] = 0;
   const raw = Buffer.concat(Array.from({ length: height }, () => row));
-  return Buffer.concat([Buffer.from([0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a]),
-    chunk('IHDR', ihdr), chunk('IDAT', zlib.deflateSync(raw)), chunk('IEND', Buffer.alloc(0))]);
+  return Buffer.concat([PNG_SIGNATURE, pngChunk('IHDR', ihdr), pngChunk('IDAT', zlib.deflateSync(raw)), pngChunk('IEND', Buffer.alloc(0))]);
 }
 
 function startServer() {
@@ -344,7 +334,38 @@ async function checkClickCoin(page, coinsPhoto, coinsTruth, coin, screen, touch)
           seen.notes.includes(`Coin of ${diameter} mm found`) && !rows.some((r) => near(r.center, coin.center_in_image, 15)) &&
           others.every((o) => o.row && Math.abs(o.row.length - o.d.metrics.length_mm) <= 0.12 * o.d.metrics.length_mm) && !seen.message,
         `${after}, reference outline at ${seen.outlineCenter && seen.outlineCenter.map(Math.round)}, ${seen.choices} circles left, ` +
-          `other coins ${others.map((o) => `${o.d.metrics.length_mm.toFixed(2)} mm -> ${o.row ? o.row.length : 'missing'}`).join(', ')}; ${seen.notes.slice(0, 60)}`);
+          `other coins ${others.map((o) => `${o.d.metrics.length_mm.toFixed(2)} mm -> ${o.row ? o.row.lengthText : 'missing'}`).join(', ')}; ${seen.notes.slice(0, 60)}`);
+}
+
+// [11] The same choice from the keyboard: Tab from the drop zone reaches the coins' circles and
+// Enter on one makes that coin the reference.
+async function checkCoinByKeyboard(page, coinsPhoto) {
+  await upload(page, coinsPhoto, 'several coins, keyboard');
+  await page.locator('#drop-zone').focus();
+  let tabs = 0, circle = null;
+  while (tabs < 60 && !circle) {
+    await page.keyboard.press('Tab');
+    tabs++;
+    circle = await page.evaluate(() => {
+      const a = document.activeElement;
+      return a && a.matches('#overlay circle.disc-choice') ? [Number(a.getAttribute('cx')), Number(a.getAttribute('cy')), a.getAttribute('aria-label')] : null;
+    });
+  }
+  if (!circle) {
+    check('[11] the coins\' circles are reached with Tab and chosen with Enter', false, `${tabs} Tab presses, no circle reached`);
+    return;
+  }
+  await page.keyboard.press('Enter');
+  await page.waitForFunction(() => document.getElementById('status').dataset.state !== 'error', null, { timeout: 10000 }).catch(() => {});
+  const state = await waitForResult(page);
+  const outline = await page.evaluate(() => {
+    const o = document.getElementById('sheet-outline');
+    const pts = o ? o.getAttribute('points').trim().split(/\s+/).map((p) => p.split(',').map(Number)) : [];
+    return pts.length ? pts.reduce((c, p) => [c[0] + p[0] / pts.length, c[1] + p[1] / pts.length], [0, 0]) : null;
+  });
+  check('[11] the coins\' circles are reached with Tab and chosen with Enter',
+        state === 'done' && !!outline && Math.hypot(outline[0] - circle[0], outline[1] - circle[1]) < 8 && /^Coin \d: make it the reference$/.test(circle[2]),
+        `${tabs} Tab presses to "${circle[2]}" at ${circle.slice(0, 2).map(Math.round)}, ${state}, reference at ${outline && outline.map(Math.round)}`);
 }
 
 // A view of the page as a person sees it on that screen (the photo and its result in view,
@@ -353,6 +374,7 @@ async function checkClickCoin(page, coinsPhoto, coinsTruth, coin, screen, touch)
 // photo is scrolled to the top.
 async function saveView(page, file) {
   await page.evaluate(() => {
+    if (document.activeElement) document.activeElement.blur();  // no focus ring in the picture
     if (window.innerWidth >= 900) window.scrollTo(0, 0);
     else document.getElementById('viewer').scrollIntoView({ block: 'start' });
   });
@@ -662,6 +684,7 @@ try {
   if (coinsInTruth.length) {
     await checkClickCoin(page, coinsPhoto, coinsTruth, coinsInTruth[0], 'desktop', false);
     await page.screenshot({ path: path.join(outDir, 'web_app_coin_clicked.png') });
+    await checkCoinByKeyboard(page, coinsPhoto);
   }
   await page.selectOption('#reference', 'a4');
   await waitForResult(page);
@@ -870,7 +893,8 @@ try {
 if (docsImgDir) {
   fs.mkdirSync(docsImgDir, { recursive: true });
   for (const view of ['web_app_desktop.png', 'web_app_phone.png']) {
-    if (fs.existsSync(path.join(outDir, view))) fs.copyFileSync(path.join(outDir, view), path.join(docsImgDir, view));
+    // In a palette of 256 colours: a third of the bytes, and the same page to the eye.
+    if (fs.existsSync(path.join(outDir, view))) writePalettePng(path.join(outDir, view), path.join(docsImgDir, view));
   }
 }
 const failed = results.filter((r) => !r.ok).length;
