@@ -1,10 +1,10 @@
-// The objects of one stereo frame and what was measured of them: every left-image object is
-// matched in the right image (with kPatches the overlaps with nearer boxes left out,
-// box_occlusion.h) and its disparity turned into distance, width and height (distance_model.h).
-// An object that is not matched keeps its reason and gets no estimate, never a made-up distance.
+// The objects of one stereo frame and what was measured of them (StereoPipeline's output): every
+// left-image object with its match in the right image (match_boxes_in_right, box_occlusion.h)
+// and the distance, width and height its disparity gives (distance_model.h). An object that is
+// not matched keeps its reason and gets no estimate, never a made-up distance.
 //
-//   std::vector<StereoObject> objects =
-//       measure_objects(left_gray, right_gray, boxes, DistanceModel::pinhole(f, B), match, {});
+//   std::vector<StereoObject> objects = estimate_objects(
+//       left_objects, match_boxes_in_right(left_gray, right_gray, boxes, match), model, kind);
 #pragma once
 
 #include "camruler/detect/detector.h"
@@ -37,12 +37,5 @@ struct StereoObject {
 std::vector<StereoObject> estimate_objects(const std::vector<LeftObject>& objects,
                                            const std::vector<StereoMatch>& matches,
                                            const DistanceModel& model, DisparityKind disparity);
-
-// Matches all objects of a frame together (match_boxes_in_right), then estimate_objects().
-// left_gray and right_gray: CV_8UC1 of the same size.
-std::vector<StereoObject> measure_objects(const cv::Mat& left_gray, const cv::Mat& right_gray,
-                                          const std::vector<LeftObject>& objects,
-                                          const DistanceModel& model, const MatchOptions& match,
-                                          DisparityKind disparity = DisparityKind::kSubpixel);
 
 }  // namespace camruler::stereo
