@@ -5,6 +5,7 @@
 #include "camruler/measure/sheet_line_candidates.h"
 #include "camruler/measure/sheet_noise.h"
 #include "camruler/measure/sheet_orientation.h"
+#include "camruler/measure/sheet_outline_margin.h"
 #include "camruler/measure/sheet_region_candidates.h"
 #include "camruler/measure/sheet_side_fit.h"
 
@@ -172,12 +173,19 @@ bool nested_in(const SheetDetection& inner, const SheetDetection& outer) {
 //   well the outer one fits.
 // - Otherwise the best loses by its best rival: two different outlines that both fit well mean
 //   the corners are not known.
-void resolve_rivals(std::vector<Evaluated>& evaluated) {
+// - An outer outline whose extra margin over the inner one is table (sheet_outline_margin.h) is
+//   not the sheet at all.
+void resolve_rivals(std::vector<Evaluated>& evaluated, const cv::Mat& small_luma, double scale) {
   std::vector<double> factor(evaluated.size(), 1.0);
   for (size_t i = 0; i < evaluated.size(); ++i)
     for (size_t j = 0; j < evaluated.size(); ++j) {
       const Evaluated &inner = evaluated[i], &outer = evaluated[j];
       if (i == j || same_sheet(inner.det, outer.det) || !nested_in(inner.det, outer.det)) continue;
+      if (margin_is_table(small_luma, scale, inner.det.corners_in_image,
+                          outer.det.corners_in_image)) {
+        factor[j] = 0;
+        continue;
+      }
       // An inner outline more coloured than the outer one's interior is an object on the sheet.
       const bool object_like = inner.chroma > outer.chroma + 0.08;
       factor[i] = std::min(factor[i], nesting_factor(outer.det.confidence, object_like));
@@ -244,7 +252,9 @@ SheetReport detect_sheet(const cv::Mat& bgr, const SheetDetectorOptions& options
   std::vector<Evaluated> evaluated;
   for (const CandidateFit& f : fits)
     if (f.det) evaluated.push_back({*f.det, interior_chroma(bgr, f.det->corners_in_image)});
-  resolve_rivals(evaluated);
+  cv::Mat small_luma;
+  cv::cvtColor(small, small_luma, cv::COLOR_BGR2GRAY);
+  resolve_rivals(evaluated, small_luma, scale);
   // Distinct sheets: hypotheses that do not overlap a better one.
   std::vector<const SheetDetection*> found;
   for (const Evaluated& ev : evaluated) {
