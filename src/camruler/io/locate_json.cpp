@@ -71,6 +71,7 @@ nlohmann::json locate_report_to_json(const plane::LocateReport& report,
   if (!report.ok()) j["reason"] = report.reason;
   j["units"] = "mm";
   j["object_finder"] = report.object_finder;
+  if (!report.note.empty()) j["note"] = report.note;
   j["pose_known"] = report.pose_known;
   j["pose_from_given_intrinsics"] = report.pose_from_given_intrinsics;
   j["calibration"] = plane_calibration_to_json(calibration);

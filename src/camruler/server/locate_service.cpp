@@ -3,6 +3,7 @@
 #include "camruler/detect/detector.h"
 #include "camruler/io/image_loader.h"
 #include "camruler/io/locate_json.h"
+#include "camruler/io/plane_calibration_io.h"
 #include "camruler/plane/locate.h"
 #include "camruler/server/upload_checks.h"
 
@@ -16,15 +17,27 @@ ApiReply bad_field(const std::string& field, const std::string& why) {
   return api_error(400, "bad_field", "The field '" + field + "' " + why);
 }
 
+// The empty cell's photo kept with the calibration, loaded once; a sentence when it cannot be.
+std::string load_kept_background(LocateServiceOptions& o) {
+  if (!o.background.empty() || !o.calibration.background) return "";
+  if (std::string changed = io::verify_background_file(*o.calibration.background); !changed.empty())
+    return changed;
+  auto loaded = io::load_image(o.calibration.background->path);
+  if (auto* e = std::get_if<io::LoadError>(&loaded)) return e->message;
+  o.background = std::get<cv::Mat>(loaded);
+  return "";
+}
+
 }  // namespace
 
 UploadHandler make_locate_handler(LocateServiceOptions options) {
+  const std::string background_error = load_kept_background(options);
   auto shared = std::make_shared<LocateServiceOptions>(std::move(options));
   auto detector_mutex = std::make_shared<std::mutex>();
-  return [shared, detector_mutex](const Upload& upload) -> ApiReply {
+  return [shared, detector_mutex, background_error](const Upload& upload) -> ApiReply {
     const LocateServiceOptions& o = *shared;
     plane::LocateOptions locate;
-    std::string detector_choice = "auto";
+    std::string detector_choice = "auto", finder = "auto";
     for (const auto& [key, value] : upload.fields) {
       if (key == "k") {
         int k = -1;  // 0 is valid: every point of E_l (the default)
@@ -52,10 +65,15 @@ UploadHandler make_locate_handler(LocateServiceOptions options) {
         if (value != "auto" && value != "none" && value != "model")
           return bad_field(key, "must be auto, none or model.");
         detector_choice = value;
+      } else if (key == "finder") {
+        if (value != "auto" && value != "board" && value != "background")
+          return bad_field(key, "must be auto, board or background.");
+        finder = value;
       } else {
         return api_error(
             400, "bad_field",
-            "Unknown field '" + key + "'; accepted: image, k, anchor, cuboid, detector.");
+            "Unknown field '" + key +
+                "'; accepted: image, background, k, anchor, cuboid, detector, finder.");
       }
     }
     if (detector_choice == "model" && !o.detector)
@@ -80,6 +98,29 @@ UploadHandler make_locate_handler(LocateServiceOptions options) {
                            std::to_string(expected.height) + " photos, but this one is " +
                            std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows) +
                            "; use the calibrated camera at the same resolution.");
+    cv::Mat background = o.background;
+    if (!upload.background.empty()) {
+      auto decoded_background =
+          io::decode_image(std::vector<uint8_t>(upload.background.begin(), upload.background.end()),
+                           "background", load);
+      if (auto* error = std::get_if<io::LoadError>(&decoded_background))
+        return api_error(upload_error_status(error->kind), upload_error_code(error->kind),
+                         "Background photo: " + error->message);
+      background = std::get<cv::Mat>(decoded_background);
+    }
+    if (finder == "background" && background.empty())
+      return api_error(400, "no_background",
+                       background_error.empty()
+                           ? "No background photo: send the empty cell's photo as the file field "
+                             "'background', or calibrate with --keep-background."
+                           : "The background photo kept with the calibration is unusable: " +
+                                 background_error + ".");
+    if (finder != "board" && !background.empty()) {
+      const plane::LocateReport report =
+          plane::locate_objects_against_background(o.calibration, bgr, background, locate);
+      if (!report.ok()) return api_error(422, "locate_failed", report.reason);
+      return {200, io::locate_report_to_json(report, o.calibration, upload.name)};
+    }
     std::vector<detect::Detection> detections;
     if (use_detector) {
       std::lock_guard lock(*detector_mutex);

@@ -247,6 +247,10 @@ void WebServer::Impl::serve_upload(const httplib::Request& req, httplib::Respons
         have_image = true;
         upload.bytes = part.content;
         upload.name = display_name(part.filename);
+      } else if (key == "background" && !part.filename.empty()) {
+        if (!upload.background.empty())
+          return send(res, api_error(400, "bad_request", "Send one background photo."));
+        upload.background = part.content;
       } else if (!part.filename.empty()) {
         return send(res, api_error(400, "bad_request",
                                    "Unexpected file field '" + display_name(key) +

@@ -48,6 +48,7 @@ struct Upload {
   std::string mime;                           // "image/jpeg", ... from the bytes
   std::string name;                           // display_name() of the client's file name
   std::map<std::string, std::string> fields;  // the other form fields (or query parameters)
+  std::string background;  // multipart field 'background': a second photo (POST /api/locate)
 };
 
 struct ApiReply {
