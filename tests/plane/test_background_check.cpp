@@ -100,6 +100,25 @@ TEST(BackgroundCheck, AMovedCameraIsRefused) {
   }
 }
 
+// The camera moved by exactly one square along the board: every inner corner of the photo lies
+// where a calibrated one was, with the pattern's polarity flipped, and two squares further on
+// the polarity is back; the squares' outer edge lines then alternate.
+TEST(BackgroundCheck, AShiftByWholeSquaresIsRefusedWithoutTheSearch) {
+  const Cell cell = calibrated_cell(47);
+  BackgroundCheckOptions local_only;
+  local_only.search_whole_photo = false;
+  for (int squares : {1, 2}) {
+    SCOPED_TRACE(squares);
+    synth::WorkplaneSceneSpec moved = cell.spec;
+    moved.camera.translation_cam_from_board -=
+        moved.camera.rotation_cam_from_board * cv::Vec3d(squares * cell.spec.square_mm, 0, 0);
+    const auto check = check_background(photo_again(moved, false), cell.calibration, local_only);
+    EXPECT_FALSE(check.matches) << check.corners_compared << " corners, median "
+                                << check.median_shift_px << " px";
+    EXPECT_NE(check.reason.find("moved since calibration"), std::string::npos) << check.reason;
+  }
+}
+
 TEST(BackgroundCheck, ABoardTakenAwayCannotBeCheckedAndSaysSo) {
   const Cell cell = calibrated_cell(44);
   cv::Mat photo = photo_again(cell.spec, false);

@@ -46,10 +46,9 @@ struct CornerSquares {
   double square_px = 0;                // smallest distance between neighbouring centres
 };
 
-std::optional<CornerSquares> squares_around(const PlaneCalibration& c, size_t k) {
+// The four squares around the point at_mm of the plane (a corner of the squares' grid).
+std::optional<CornerSquares> squares_at(const PlaneCalibration& c, const cv::Point2d& at_mm) {
   const double s = c.board.square_mm;
-  const int nx = c.corners_along_x;
-  const cv::Point2d at_mm(double(int(k) % nx + 1) * s, double(int(k) / nx + 1) * s);
   const cv::Point2d offsets[4] = {{0.5, 0.5}, {-0.5, 0.5}, {-0.5, -0.5}, {0.5, -0.5}};
   CornerSquares out;
   for (int q = 0; q < 4; ++q) {
@@ -63,6 +62,12 @@ std::optional<CornerSquares> squares_around(const PlaneCalibration& c, size_t k)
     out.square_px = std::min(out.square_px,
                              cv::norm(out.centres[size_t(q)] - out.centres[size_t((q + 1) % 4)]));
   return out;
+}
+
+// Calibrated inner corner k (plane order) in the plane frame: origin at the squares' outer corner.
+cv::Point2d corner_in_plane(const PlaneCalibration& c, size_t k) {
+  const int nx = c.corners_along_x;
+  return {double(int(k) % nx + 1) * c.board.square_mm, double(int(k) / nx + 1) * c.board.square_mm};
 }
 
 // Signed contrast of the checker pattern around a corner (diagonal pair (+x+y, -x-y) minus the
@@ -94,7 +99,7 @@ LocalLook look_at_calibrated_corners(const cv::Mat& gray, const PlaneCalibration
   std::vector<int> polarity;
   double min_square_px = 1e9;
   for (size_t k = 0; k < c.corners_in_image.size(); ++k) {
-    const auto sq = squares_around(c, k);
+    const auto sq = squares_at(c, corner_in_plane(c, k));
     if (!sq) continue;
     const double contrast = checker_contrast(gray, *sq, o.min_contrast_levels);
     if (contrast == 0) continue;
@@ -117,6 +122,32 @@ LocalLook look_at_calibrated_corners(const cv::Mat& gray, const PlaneCalibration
                    cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 40, 0.01));
   for (size_t i = 0; i < kept.size(); ++i) look.shifts_px.push_back(cv::norm(refined[i] - kept[i]));
   return look;
+}
+
+// Whether the checker pattern goes on past the calibrated squares on some side: the squares'
+// outer edge lines then show alternating squares on both sides, as an inner line does. The mark
+// of a board moved by a whole number of squares, which leaves every inner corner looking in place.
+bool pattern_continues_past_the_board(const cv::Mat& gray, const PlaneCalibration& c,
+                                      const BackgroundCheckOptions& o) {
+  const double s = c.board.square_mm;
+  const int nx = c.corners_along_x, ny = c.corners_along_y;
+  struct Side {
+    cv::Point2d start, step;
+    int count;
+  };
+  const Side sides[4] = {{{0, s}, {0, s}, ny},
+                         {{(nx + 1) * s, s}, {0, s}, ny},
+                         {{s, 0}, {s, 0}, nx},
+                         {{s, (ny + 1) * s}, {s, 0}, nx}};
+  for (const Side& side : sides) {
+    int alternating = 0;
+    for (int k = 0; k < side.count; ++k) {
+      const auto sq = squares_at(c, side.start + double(k) * side.step);
+      if (sq && checker_contrast(gray, *sq, o.min_contrast_levels) != 0) ++alternating;
+    }
+    if (alternating >= std::max(2, side.count / 2)) return true;
+  }
+  return false;
 }
 
 // The board found anywhere in the photo against the calibrated one: the largest distance
@@ -166,8 +197,28 @@ BackgroundCheck check_background(const cv::Mat& bgr, const PlaneCalibration& c,
   cv::Mat gray = bgr;
   if (bgr.channels() != 1) cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
 
-  // The whole board found anywhere decides: its extreme corners also catch a board moved by a
-  // whole number of squares, which looks unmoved corner by corner.
+  // The corners seen where the calibration put them decide, unless too few are in view.
+  const LocalLook look = look_at_calibrated_corners(gray, c, o);
+  const double needed = std::max(4.0, o.min_visible_share * double(n));
+  if (double(look.shifts_px.size()) >= needed) {
+    check.board_checked = true;
+    check.corners_compared = int(look.shifts_px.size());
+    check.median_shift_px = median(look.shifts_px);
+    check.max_shift_px = *std::max_element(look.shifts_px.begin(), look.shifts_px.end());
+    check.matches = check.median_shift_px <= o.max_shift_px;
+    if (!check.matches) {
+      check.reason = moved_sentence(check.median_shift_px);
+    } else if (pattern_continues_past_the_board(gray, c, o)) {
+      check.matches = false;
+      check.reason =
+          "the camera or the board moved since calibration: the board's squares in the "
+          "background photo are a whole number of squares from where they were calibrated; put "
+          "them back, or calibrate again on this photo (camruler plane calibrate EMPTY.jpg ... "
+          "--keep-background)";
+    }
+    return check;
+  }
+  // Too few corners at their place: the board moved further, or is covered, or is gone.
   if (o.search_whole_photo) {
     BoardSearchOptions quick;
     quick.fall_back = false;
@@ -181,18 +232,6 @@ BackgroundCheck check_background(const cv::Mat& bgr, const PlaneCalibration& c,
       if (!check.matches) check.reason = moved_sentence(shift);
       return check;
     }
-  }
-  // Objects or shadows hide part of the board: the corners still seen at their place decide.
-  const LocalLook look = look_at_calibrated_corners(gray, c, o);
-  const double needed = std::max(4.0, o.min_visible_share * double(n));
-  if (double(look.shifts_px.size()) >= needed) {
-    check.board_checked = true;
-    check.corners_compared = int(look.shifts_px.size());
-    check.median_shift_px = median(look.shifts_px);
-    check.max_shift_px = *std::max_element(look.shifts_px.begin(), look.shifts_px.end());
-    check.matches = check.median_shift_px <= o.max_shift_px;
-    if (!check.matches) check.reason = moved_sentence(check.median_shift_px);
-    return check;
   }
   check.matches = true;
   check.reason =

@@ -6,13 +6,13 @@
 //   const auto check = camruler::plane::check_background(empty_bgr, calibration, {});
 //   if (!check.matches) fail(check.reason);  // "the camera or the board moved since ..."
 //
-// How: the board is searched for in the whole photo (SB on the reduced copy, about a second on
-// a large image) and its extreme corners compared with the calibrated ones; where objects or
-// shadows hide it from the search, each calibrated corner is tested where the calibration put
-// it (the four squares around it alternate dark and light there; cornerSubPix then gives its
-// exact place), which costs about a millisecond. A board nowhere in view cannot be checked, and
-// the check says so. Without the search (search_whole_photo = false) only the corner test runs:
-// fast, but blind to a board moved by a whole number of squares.
+// How: each calibrated corner is tested where the calibration put it (the four squares around
+// it alternate dark and light, with one polarity for the whole board; cornerSubPix then gives
+// its exact place), and the squares' outer edge lines must not alternate (else the board moved
+// by a whole number of squares, which leaves every inner corner looking in place): cheap, a few
+// samples per corner. Only where too few corners are in view at their place (moved further,
+// covered, or taken away) is the board searched for in the whole photo (SB on the reduced copy,
+// the costly step). A board nowhere in view cannot be checked, and the check says so.
 #pragma once
 
 #include "camruler/plane/board_calibration.h"
@@ -29,7 +29,7 @@ struct BackgroundCheckOptions {
   // for the board to count as in view there; the rest may be hidden by objects or shadows.
   double min_visible_share = 0.25;
   double min_contrast_levels = 15;  // between the dark and light squares (0..255 grey levels)
-  bool search_whole_photo = true;   // look for the whole board first (see above)
+  bool search_whole_photo = true;   // where too few corners are at their place (see above)
 };
 
 struct BackgroundCheck {
