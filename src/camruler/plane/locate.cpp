@@ -1,5 +1,6 @@
 #include "camruler/plane/locate.h"
 
+#include "camruler/plane/background_check.h"
 #include "camruler/plane/edge_shift.h"
 
 #include <opencv2/calib3d.hpp>
@@ -143,6 +144,19 @@ LocateReport locate_objects_against_background(const PlaneCalibration& cal, cons
   const auto t_start = Clock::now();
   LocateReport report = empty_report(cal);
   report.object_finder = "background-difference";
+  // The empty photo must be of the cell as calibrated: the board's corners where the
+  // calibration put them (about a millisecond); only when they are not seen there (the board
+  // moved, or was taken away) is the whole photo searched for it (about a second).
+  if (!empty.empty() && empty.size() == cal.image_size && !cal.corners_in_image.empty()) {
+    BackgroundCheckOptions check_options;
+    check_options.search_whole_photo = false;
+    BackgroundCheck check = check_background(empty, cal, check_options);
+    if (check.matches && !check.board_checked) check = check_background(empty, cal, {});
+    if (!check.matches && check.board_checked) {
+      report.reason = check.reason;
+      return report;
+    }
+  }
   BackgroundDifferenceOptions finding = options.background;
   finding.remove_shadows = finding.remove_shadows && options.finding.remove_shadows;
   BackgroundDifferenceReport diff = find_objects_against_background(cal, bgr, empty, finding);
