@@ -12,6 +12,8 @@ namespace {
 
 // The margin must be at least this many small-image pixels to be judged.
 constexpr double kMinMarginPx = 40;
+// Corners closer than this fraction of the outer outline's diagonal are shared.
+constexpr double kSharedCorner = 0.02;
 // Brightness: the margin's distance from the table, as a fraction of the paper-table step.
 constexpr double kSameAsTable = 0.3;
 // Texture: the margin's 5-95 % range within this fraction (+2 grey levels) of the table's.
@@ -67,6 +69,14 @@ Stats stats_in(const cv::Mat& luma, const cv::Mat& mask) {
 bool margin_is_table(const cv::Mat& small_luma, double scale, const ImageQuad& inner,
                      const ImageQuad& outer) {
   CV_Assert(small_luma.type() == CV_8UC1);
+  // Only two outlines of one sheet that differ in a side or two: with fewer corners in common the
+  // inner one is an object, and the margin is paper strewn with other objects.
+  const double near = kSharedCorner * quad_diagonal(outer);
+  int shared = 0;
+  for (const auto& c : inner)
+    shared += std::any_of(outer.begin(), outer.end(),
+                          [&](const cv::Point2d& o) { return cv::norm(c - o) < near; });
+  if (shared < 2) return false;
   const cv::Mat in = filled(small_luma.size(), inner, scale);
   const cv::Mat out = filled(small_luma.size(), outer, scale);
   const cv::Mat margin = out & ~in;

@@ -14,7 +14,8 @@
 namespace camruler::measure {
 
 // `small_luma`: CV_8UC1 copy of the photo at `scale` (its pixels per full-image pixel). `inner`
-// lies inside `outer` (full-image px).
+// lies inside `outer` (full-image px). False unless they share at least two corners (within 2 %
+// of the diagonal).
 bool margin_is_table(const cv::Mat& small_luma, double scale, const ImageQuad& inner,
                      const ImageQuad& outer);
 
