@@ -3,6 +3,7 @@
 #include "camruler/solid/convex_silhouette.h"
 #include "camruler/solid/cuboid_fit.h"
 #include "camruler/solid/cylinder_fit.h"
+#include "camruler/solid/metric_plane_camera.h"
 #include "camruler/solid/posed_camera.h"
 #include "oblique_camera.h"
 
@@ -74,6 +75,34 @@ TEST(CylinderFit, NoStartNoFit) {
       silhouette_of(camera, rim_points(StandingCylinder{{90, 160}, 33, 110}, 90));
   EXPECT_FALSE(fit_standing_cylinder(camera, silhouette, {}, {}).cylinder);
   EXPECT_FALSE(fit_standing_cylinder(camera, {}, {{{90, 160}, 30, 100}}, {}).cylinder);
+}
+
+}  // namespace
+}  // namespace camruler::solid
+
+namespace camruler::solid {
+namespace {
+
+// image_from_plane = K [r1 r2 t] of a posed camera.
+cv::Matx33d image_from_plane_of(const PosedCamera& c) {
+  const cv::Matx33d& r = c.rotation_cam_from_plane;
+  const cv::Vec3d& t = c.translation_cam_from_plane;
+  return c.camera_matrix *
+         cv::Matx33d(r(0, 0), r(0, 1), t[0], r(1, 0), r(1, 1), t[1], r(2, 0), r(2, 1), t[2]);
+}
+
+TEST(MetricFocal, RecoveredWhereOrthogonalityAloneIsUndefined) {
+  // Tilted about the plane's x axis: one vanishing point at infinity, yet the focal is defined.
+  const PosedCamera camera = testing_support::oblique_camera(30, 450, {100, 150});
+  const auto f = focal_from_metric_homography(image_from_plane_of(camera), {800, 600});
+  ASSERT_TRUE(f);
+  EXPECT_NEAR(f->focal_px, 1500, 1e-6 * 1500);
+  EXPECT_NEAR(f->tilt_deg, 30, 1e-6);
+}
+
+TEST(MetricFocal, UndefinedStraightDown) {
+  const PosedCamera camera = testing_support::oblique_camera(2, 450, {100, 150});
+  EXPECT_FALSE(focal_from_metric_homography(image_from_plane_of(camera), {800, 600}));
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include "camruler/measure/disc_reference.h"
 #include "camruler/measure/footprint_correction.h"
 #include "camruler/measure/object_segmenter.h"
+#include "camruler/solid/metric_plane_camera.h"
 
 #include <opencv2/imgproc.hpp>
 
@@ -384,7 +385,10 @@ MeasureReport measure_image(const cv::Mat& bgr, const MeasureOptions& options) {
   // Camera for the height correction and the solid fits: focal from the user (EXIF), else from
   // the sheet; without either, an assumed one (footprints hold, heights do not).
   const cv::Point2d principal(bgr.cols / 2.0, bgr.rows / 2.0);
-  const std::optional<double> known_focal = options.focal_px ? options.focal_px : sheet.focal_px;
+  std::optional<double> known_focal = options.focal_px ? options.focal_px : sheet.focal_px;
+  if (!known_focal)
+    if (auto f = solid::focal_from_metric_homography(image_from_sheet.matrix(), principal))
+      known_focal = f->focal_px;
   const double focal = known_focal.value_or(kAssumedFocalShare * std::max(bgr.cols, bgr.rows));
   const cv::Matx33d K(focal, 0, principal.x, 0, focal, principal.y, 0, 0, 1);
   const std::optional<PlanePose> pose = pose_from_homography(image_from_sheet.matrix(), K);
