@@ -133,6 +133,24 @@ struct Residuals {
   float noise_y = 1;           // typical noise of the luminance
 };
 
+// The light change's fields along one image row as polynomials in x = pixel x / width - 0.5:
+// gain = g0 + g1 x + g2 x^2, offset = o0 + o1 x (per pixel this saves the two matrix products).
+struct RowFields {
+  std::array<std::array<double, 3>, 3> gain;
+  std::array<std::array<double, 2>, 3> offset;
+};
+
+RowFields fields_along_row(const LightingChange& l, double full_y) {
+  const double y = full_y / l.image_size.height - 0.5;
+  RowFields r;
+  for (int c = 0; c < 3; ++c) {
+    const auto& g = l.gain;
+    r.gain[size_t(c)] = {g(c, 0) + g(c, 2) * y + g(c, 5) * y * y, g(c, 1) + g(c, 4) * y, g(c, 3)};
+    r.offset[size_t(c)] = {l.offset(c, 0) + l.offset(c, 2) * y, l.offset(c, 1)};
+  }
+  return r;
+}
+
 Residuals residuals(const LightingChange& l, const ResidualNoise& noise, const cv::Mat& photo,
                     const cv::Mat& empty, const cv::Mat& mask, const MapGeometry& g,
                     double significant) {
@@ -153,6 +171,7 @@ Residuals residuals(const LightingChange& l, const ResidualNoise& noise, const c
       float *sy = r.seen_y.ptr<float>(v), *ey = r.expected_y.ptr<float>(v);
       uint8_t *dk = r.darkened.ptr<uint8_t>(v), *ck = r.colour_kept.ptr<uint8_t>(v);
       cv::Vec3f* lg = r.log_gain.ptr<cv::Vec3f>(v);
+      const RowFields row = fields_along_row(l, g.full(0, v).y);
       for (int u = 0; u < photo.cols; ++u) {
         const cv::Vec3d seen(a[u][0], a[u][1], a[u][2]);
         sy[u] = float(seen[0] + seen[1] + seen[2]);
@@ -160,12 +179,13 @@ Residuals residuals(const LightingChange& l, const ResidualNoise& noise, const c
           z[u] = -1, lv[u] = 0, ey[u] = sy[u], dk[u] = 0, ck[u] = 0, lg[u] = cv::Vec3f(0, 0, 0);
           continue;
         }
-        const Prediction p = prediction_at(l, g.full(u, v));
+        const double x = g.full(u, v).x / l.image_size.width - 0.5;
         cv::Vec3d expected;
         double z2 = 0, s2 = 0;
         bool darker = true;
         for (int c = 0; c < 3; ++c) {
-          expected[c] = p.gain[c] * b[u][c] + p.offset[c];
+          expected[c] = (row.gain[c][0] + x * (row.gain[c][1] + x * row.gain[c][2])) * b[u][c] +
+                        row.offset[c][0] + x * row.offset[c][1];
           const double s = noise.at(c, expected[c]);
           const double d = seen[c] - expected[c];
           z2 += d * d / (s * s), s2 += s * s;
