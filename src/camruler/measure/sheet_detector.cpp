@@ -20,6 +20,8 @@ namespace {
 
 // Two outlines of one sheet: corners within this fraction of the sheet's diagonal.
 constexpr double kSameSheet = 0.01;
+// Nested outlines whose confidences are both above this are tested for a margin of table.
+constexpr double kMarginWorthTesting = 0.2;
 // Hypotheses refined on the full image, at most (each costs a few thousand edge profiles).
 constexpr size_t kMaxRefined = 24;
 
@@ -181,7 +183,11 @@ void resolve_rivals(std::vector<Evaluated>& evaluated, const cv::Mat& small_luma
     for (size_t j = 0; j < evaluated.size(); ++j) {
       const Evaluated &inner = evaluated[i], &outer = evaluated[j];
       if (i == j || same_sheet(inner.det, outer.det) || !nested_in(inner.det, outer.det)) continue;
-      if (margin_is_table(small_luma, scale, inner.det.corners_in_image,
+      // The margin test costs a few image passes: only where the outcome can change (an outline
+      // this unsure neither suppresses another nor is accepted).
+      if (inner.det.confidence > kMarginWorthTesting &&
+          outer.det.confidence > kMarginWorthTesting &&
+          margin_is_table(small_luma, scale, inner.det.corners_in_image,
                           outer.det.corners_in_image)) {
         factor[j] = 0;
         continue;
