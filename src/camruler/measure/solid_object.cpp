@@ -211,7 +211,7 @@ Candidate lying_candidate(const std::vector<cv::Point2f>& silhouette,
   return c;
 }
 
-// How well the best flat rectangle or ellipse on the plane explains the silhouette (rms px):
+// How well the best flat (rounded) rectangle or ellipse on the plane explains the silhouette:
 // what a solid must beat, since a box or a can seen from straight above also looks like one,
 // with any height.
 double flat_rms_px(const std::vector<cv::Point2f>& silhouette, const solid::PosedCamera& camera,
@@ -241,18 +241,31 @@ double flat_rms_px(const std::vector<cv::Point2f>& silhouette, const solid::Pose
       };
   std::vector<std::vector<double>> rect_starts, ellipse_starts;
   for (const solid::Cuboid& b : boxes) {
-    rect_starts.push_back(
-        {b.center_in_plane.x, b.center_in_plane.y, b.yaw_rad, b.length_mm, b.width_mm});
+    rect_starts.push_back({b.center_in_plane.x, b.center_in_plane.y, b.yaw_rad, b.length_mm,
+                           b.width_mm, 0.05 * b.width_mm});
     ellipse_starts.push_back(
         {b.center_in_plane.x, b.center_in_plane.y, b.yaw_rad, 0.5 * b.length_mm, 0.5 * b.width_mm});
   }
+  // A rounded rectangle (a card, a phone); corner radius 0 is a plain rectangle.
   const double rect = fit(
       [](const std::vector<double>& x) {
-        solid::Cuboid b{{x[0], x[1]}, x[2], std::abs(x[3]), std::abs(x[4]), 0};
-        const auto c = solid::cuboid_corners(b);
-        return std::vector<cv::Point3d>(c.begin(), c.begin() + 4);
+        const double l = std::abs(x[3]) / 2, w = std::abs(x[4]) / 2;
+        const double r = std::min(std::abs(x[5]), std::min(l, w));
+        const cv::Point2d u(std::cos(x[2]), std::sin(x[2])), v(-u.y, u.x);
+        std::vector<cv::Point3d> points;
+        for (int corner = 0; corner < 4; ++corner) {
+          const double sx = corner == 0 || corner == 3 ? 1 : -1, sy = corner < 2 ? 1 : -1;
+          const cv::Point2d centre = u * (sx * (l - r)) + v * (sy * (w - r));
+          for (int k = 0; k <= 8; ++k) {
+            const double a = CV_PI / 2 * (corner + k / 8.0);
+            const cv::Point2d p =
+                cv::Point2d(x[0], x[1]) + centre + (u * std::cos(a) + v * std::sin(a)) * r;
+            points.emplace_back(p.x, p.y, 0);
+          }
+        }
+        return points;
       },
-      rect_starts, {0.05, 0.05, 1e-3, 0.05, 0.05}, 4);
+      rect_starts, {0.05, 0.05, 1e-3, 0.05, 0.05, 0.05}, 36);
   const double ellipse = fit(
       [](const std::vector<double>& x) {
         const cv::Point2d u(std::cos(x[2]), std::sin(x[2])), v(-u.y, u.x);
@@ -338,15 +351,17 @@ std::optional<SolidMeasurement> measure_solid(const cv::Mat& bgr,
   const double max_rms = std::max(options.min_rms_px, options.max_rms_share * diagonal);
   const bool solid_fits = best.rms_px <= max_rms && best.solid.height_mm >= options.min_height_mm;
   // A solid must explain the silhouette clearly better than a flat rectangle or ellipse does:
-  // a flat ellipse looks like a can, and seen from straight above a box of any height looks
-  // like a flat rectangle (there the bar is higher, and a lying cylinder is not told from a flat
-  // rounded rectangle, a phone).
+  // a flat ellipse looks like a can, a lying cylinder like a flat rounded rectangle (a card, a
+  // phone) at any angle, and seen from straight above a box of any height looks like a flat
+  // rectangle (there the bar is higher, and a lying cylinder is not told from a card at all).
   const bool from_above = view_angle_deg(contour, sheet_from_image, camera) < options.oblique_deg;
   const std::vector<solid::Cuboid> flat_starts(boxes.begin(), boxes.begin() + 1);
   const double flat_rms = flat_rms_px(silhouette, camera, flat_starts, cap);
-  const double ratio = from_above ? options.flat_rms_ratio : options.oblique_flat_rms_ratio;
-  const bool ambiguous_from_above = from_above && best.solid.shape == SolidShape::kLyingCylinder;
-  if (solid_fits && best.rms_px <= ratio * flat_rms && !ambiguous_from_above) return best.solid;
+  const bool is_lying = best.solid.shape == SolidShape::kLyingCylinder;
+  const double ratio = from_above ? options.flat_rms_ratio
+                       : is_lying ? options.lying_flat_rms_ratio
+                                  : options.oblique_flat_rms_ratio;
+  if (solid_fits && best.rms_px <= ratio * flat_rms && !(from_above && is_lying)) return best.solid;
   if (best.rms_px <= max_rms || flat_rms <= max_rms) return std::nullopt;  // explained as flat
   SolidMeasurement other;
   other.shape = SolidShape::kOther;

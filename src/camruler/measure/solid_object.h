@@ -51,6 +51,7 @@ struct SolidFitOptions {
   // like a flat rectangle, so the bar is higher there.
   double flat_rms_ratio = 0.6;
   double oblique_flat_rms_ratio = 0.8;  // the same, in an oblique view
+  double lying_flat_rms_ratio = 0.5;    // for a lying cylinder, in an oblique view
   double oblique_deg = 20;              // a view further than this from the normal is oblique
 };
 
