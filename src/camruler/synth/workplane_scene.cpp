@@ -277,9 +277,11 @@ WorkplaneSceneSpec random_workplane_scene(const RandomWorkplaneOptions& o, uint6
     box.width_mm = uni(o.min_side_mm, box.length_mm);
     box.height_mm = uni(o.min_height_mm, o.max_height_mm);
     box.yaw_rad = uni(0, CV_PI);
-    box.center_in_board = o.beside_board
-                              ? cv::Point2d(uni(-0.7 * sx, 1.7 * sx), uni(-0.7 * sy, 1.7 * sy))
-                              : cv::Point2d(uni(0.15 * sx, 0.85 * sx), uni(0.15 * sy, 0.85 * sy));
+    // Braced lists evaluate left to right, so the draws keep their order (x first).
+    if (o.beside_board)
+      box.center_in_board = {uni(-0.7 * sx, 1.7 * sx), uni(-0.7 * sy, 1.7 * sy)};
+    else
+      box.center_in_board = {uni(0.15 * sx, 0.85 * sx), uni(0.15 * sy, 0.85 * sy)};
     box.bgr = palette[size_t(uni(0, 6.999))] * uni(0.85, 1.15);
     std::vector<cv::Point2f> hull = box_hull_in_image(spec.camera, box);
     if (hull.empty()) continue;
