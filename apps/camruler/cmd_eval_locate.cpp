@@ -8,12 +8,12 @@
 
 #include "camruler/io/image_loader.h"
 #include "camruler/io/locate_annotation.h"
+#include "camruler/media/image_encoding.h"
 #include "camruler/plane/board_calibration.h"
 #include "camruler/plane/locate.h"
 #include "camruler/synth/workplane_scene.h"
 
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
 #include <filesystem>
@@ -293,15 +293,16 @@ int run_eval_locate(const EvalLocateArgs& a) {
             ? plane::locate_objects_against_background(c, scene.bgr, background, locate_options)
             : plane::locate_objects(c, scene.bgr, locate_options);
     if (!a.dump.empty()) {
-      cv::imwrite(a.dump + "/scene_" + std::to_string(i) + ".png", scene.bgr);
-      cv::imwrite(a.dump + "/empty_" + std::to_string(i) + ".png", empty.bgr);
+      media::write_image(a.dump + "/scene_" + std::to_string(i) + ".png", scene.bgr);
+      media::write_image(a.dump + "/empty_" + std::to_string(i) + ".png", empty.bgr);
       const cv::Mat annotated = io::annotate_locate(scene.bgr, c, report);
-      cv::imwrite(a.dump + "/annotated_" + std::to_string(i) + ".png", annotated);
+      media::write_image(a.dump + "/annotated_" + std::to_string(i) + ".png", annotated);
       for (const auto& ob : report.objects) {
         const cv::Rect r =
             (ob.box_in_image + cv::Size(40, 40) - cv::Point(20, 20)) & cv::Rect(0, 0, w, h);
-        cv::imwrite(a.dump + "/object_" + std::to_string(i) + "_" + std::to_string(ob.id) + ".png",
-                    annotated(r));
+        media::write_image(
+            a.dump + "/object_" + std::to_string(i) + "_" + std::to_string(ob.id) + ".png",
+            annotated(r));
       }
     }
     std::vector<TrueBox> truths;
@@ -419,8 +420,8 @@ int run_eval_locate_dataset(const EvalLocateArgs& a, const plane::LocateOptions&
                                                                      empty_bgr, options);
       if (!report.ok()) std::printf("%-5s %s\n", name.c_str(), report.reason.c_str());
       if (!a.dump.empty())
-        cv::imwrite(a.dump + "/annotated_" + name + ".png",
-                    io::annotate_locate(std::get<cv::Mat>(photo), c, report));
+        media::write_image(a.dump + "/annotated_" + name + ".png",
+                           io::annotate_locate(std::get<cv::Mat>(photo), c, report));
       std::vector<TrueBox> boxes;
       const double sq = board.square_mm;
       for (const auto& o : truth.at("objects")) {

@@ -20,9 +20,9 @@
 #include "camruler/eval/stereo_synthetic_text.h"
 #include "camruler/io/kitti_object.h"
 #include "camruler/io/pfm_image.h"
+#include "camruler/media/image_decoding.h"
 #include "camruler/stereo/box_occlusion.h"
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -104,9 +104,10 @@ int eval_middlebury(const std::string& dir, const stereo::MatchOptions& match) {
   if (scenes.empty()) return fail(kExitInput, "no Middlebury scenes (disp0GT.pfm) in " + dir);
   std::cout << eval::middlebury_header_text(dir, match.min_score);
   for (const fs::path& scene : scenes) {
-    const cv::Mat l = cv::imread((scene / "im0.png").string(), cv::IMREAD_GRAYSCALE);
-    const cv::Mat r = cv::imread((scene / "im1.png").string(), cv::IMREAD_GRAYSCALE);
-    const cv::Mat mask = cv::imread((scene / "mask0nocc.png").string(), cv::IMREAD_GRAYSCALE);
+    const cv::Mat l = media::read_image((scene / "im0.png").string(), cv::IMREAD_GRAYSCALE);
+    const cv::Mat r = media::read_image((scene / "im1.png").string(), cv::IMREAD_GRAYSCALE);
+    const cv::Mat mask =
+        media::read_image((scene / "mask0nocc.png").string(), cv::IMREAD_GRAYSCALE);
     const auto truth = io::read_pfm((scene / "disp0GT.pfm").string());
     if (l.empty() || r.empty() || !truth || truth->size() != l.size()) {
       fail(0, scene.string() + ": unreadable images or ground truth");

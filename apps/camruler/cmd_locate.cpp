@@ -11,10 +11,9 @@
 #include "camruler/io/locate_annotation.h"
 #include "camruler/io/locate_json.h"
 #include "camruler/io/plane_calibration_io.h"
+#include "camruler/media/image_encoding.h"
 #include "camruler/plane/board_calibration.h"
 #include "camruler/plane/locate.h"
-
-#include <opencv2/imgcodecs.hpp>
 
 #include <cstdio>
 #include <filesystem>
@@ -236,7 +235,8 @@ int run_locate(const LocateArgs& a) {
       return kExitOutput;
     }
   }
-  if (!a.annotate.empty() && !cv::imwrite(a.annotate, io::annotate_locate(bgr, cal, report))) {
+  if (!a.annotate.empty() &&
+      !media::write_image(a.annotate, io::annotate_locate(bgr, cal, report))) {
     std::cerr << me << "cannot write " << a.annotate << ".\n";
     return kExitOutput;
   }

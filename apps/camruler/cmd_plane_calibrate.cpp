@@ -8,9 +8,9 @@
 #include "camruler/io/image_loader.h"
 #include "camruler/io/locate_json.h"
 #include "camruler/io/plane_calibration_io.h"
+#include "camruler/media/image_encoding.h"
 #include "camruler/plane/board_calibration.h"
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <cstdio>
@@ -144,7 +144,7 @@ int run_plane_calibrate(const PlaneCalibrateArgs& a) {
     };
     cv::arrowedLine(out, img(0, 0), img(3 * board.square_mm, 0), {0, 0, 255}, 3);
     cv::arrowedLine(out, img(0, 0), img(0, 3 * board.square_mm), {0, 200, 0}, 3);
-    if (!cv::imwrite(a.annotate, out)) {
+    if (!media::write_image(a.annotate, out)) {
       std::cerr << me << "cannot write " << a.annotate << ".\n";
       return kExitOutput;
     }

@@ -3,8 +3,9 @@
 // side-by-side stereo stream split into its halves. Frames of the two sides are paired by order.
 #pragma once
 
+#include "camruler/media/video_capture.h"
+
 #include <opencv2/core.hpp>
-#include <opencv2/videoio.hpp>
 
 #include <memory>
 #include <optional>
@@ -29,7 +30,7 @@ class FrameSource {
   std::string spec_;
   std::vector<std::string> files_;
   size_t next_file_ = 0;
-  cv::VideoCapture capture_;
+  media::VideoCapture capture_;
   bool live_ = false;
 };
 

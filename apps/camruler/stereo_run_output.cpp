@@ -52,11 +52,16 @@ nlohmann::json object_json(const stereo::StereoObject& obj) {
 }
 
 std::string label(const stereo::StereoObject& obj) {
-  std::string text = "#" + std::to_string(obj.id);
-  if (!obj.match.matched) return text + " unmatched";
-  if (const auto& e = obj.estimate)
-    text += " " + fixed(e->distance_mm / 10, 0) + "cm " + fixed(e->width_mm / 10, 0) + "x" +
-            fixed(e->height_mm / 10, 0);
+  // Appended piece by piece: g++ 12 warns (-Wrestrict, a false positive) on the chained form.
+  std::string text = "#";
+  text += std::to_string(obj.id);
+  if (!obj.match.matched) return text.append(" unmatched");
+  if (const auto& e = obj.estimate) {
+    for (const std::string& piece :
+         {std::string(" "), fixed(e->distance_mm / 10, 0), std::string("cm "),
+          fixed(e->width_mm / 10, 0), std::string("x"), fixed(e->height_mm / 10, 0)})
+      text += piece;
+  }
   return text;
 }
 
@@ -104,7 +109,7 @@ std::string StereoRunSinks::write(const stereo::StereoFrame& frame) {
   out_ << stereo_frame_json(frame).dump() << "\n";
   if (video_path_.empty()) return {};
   if (!video_.isOpened()) {
-    video_.open(video_path_, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), 30, frame.left.size());
+    video_.open(video_path_, media::VideoWriter::fourcc('m', 'p', '4', 'v'), 30, frame.left.size());
     if (!video_.isOpened()) return "cannot write the video " + video_path_;
   }
   video_.write(annotated_left(frame));

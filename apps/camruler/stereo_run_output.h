@@ -2,11 +2,11 @@
 // summary line, and the annotated left frame of the video.
 #pragma once
 
+#include "camruler/media/video_writer.h"
 #include "camruler/stereo/stereo_pipeline.h"
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
-#include <opencv2/videoio.hpp>
 
 #include <ostream>
 #include <string>
@@ -39,7 +39,7 @@ class StereoRunSinks {
  private:
   std::ostream& out_;
   std::string video_path_;
-  cv::VideoWriter video_;
+  media::VideoWriter video_;
   long matched_ = 0, unmatched_ = 0;
 };
 
