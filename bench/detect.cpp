@@ -10,11 +10,11 @@
 // medians and bests (the least disturbed run: this machine is shared); ratio = camruler / Python
 // end to end (below 1: camruler is faster).
 #include "camruler/detect/yolo_detector.h"
+#include "camruler/media/image_decoding.h"
 
 #include <benchmark/benchmark.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/core/utility.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -37,7 +37,7 @@ const fs::path kModel = kShared / "models" / "yolov8n-coco-opset12.onnx";
 const fs::path kImage = kShared / "data" / "bus.jpg";
 
 const cv::Mat& bus() {
-  static const cv::Mat image = cv::imread(kImage.string());
+  static const cv::Mat image = camruler::media::read_image(kImage.string());
   return image;
 }
 

@@ -8,10 +8,10 @@
 #include "camruler/measure/measure_pipeline.h"
 #include "camruler/measure/object_segmenter.h"
 #include "camruler/measure/sheet_detector.h"
+#include "camruler/media/image_decoding.h"
 #include "camruler/synth/scene.h"
 
 #include <benchmark/benchmark.h>
-#include <opencv2/imgcodecs.hpp>
 
 namespace {
 
@@ -84,7 +84,7 @@ void BM_EndToEndHalfDecode(benchmark::State& state) {
   const Photo& p = photo();
   size_t objects = 0;
   for (auto _ : state) {
-    const cv::Mat image = cv::imdecode(p.jpeg, cv::IMREAD_REDUCED_COLOR_2);
+    const cv::Mat image = camruler::media::decode_image(p.jpeg, cv::IMREAD_REDUCED_COLOR_2);
     auto report = measure::measure_image(image, kDefaults);
     measure::scale_report_pixels(report, 2.0, cv::Size(image.cols * 2, image.rows * 2));
     benchmark::DoNotOptimize(

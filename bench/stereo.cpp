@@ -10,12 +10,12 @@
 // people); the right frame is the same photo moved 24 px left (a fronto-parallel scene), so the
 // detector, the tracker and the matcher all do their real work. Needs
 // ../shared/models/yolov8n-coco-opset12.onnx for the detector cases (skipped when absent).
+#include "camruler/media/image_decoding.h"
 #include "camruler/stereo/distance_model.h"
 #include "camruler/stereo/ncc_matcher.h"
 #include "camruler/stereo/stereo_pipeline.h"
 
 #include <benchmark/benchmark.h>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <filesystem>
@@ -35,7 +35,7 @@ struct Pair {
 const Pair& pair() {
   static const Pair p = [] {
     Pair q;
-    cv::Mat photo = cv::imread(kImage.string());
+    cv::Mat photo = camruler::media::read_image(kImage.string());
     if (photo.empty()) {  // a textured stand-in without ../shared
       photo = cv::Mat(480, 640, CV_8UC3);
       cv::randu(photo, 0, 255);

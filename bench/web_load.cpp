@@ -8,13 +8,13 @@
 //   camruler_bench_web_load --clients 4 --requests 40 --size 2000x1500 --workers 2
 //
 // Not a test: it prints figures. Exit 1 if any request failed.
+#include "camruler/media/image_encoding.h"
 #include "camruler/server/measure_service.h"
 #include "camruler/server/web_server.h"
 #include "camruler/synth/scene.h"
 
 #include <httplib.h>
 #include <malloc.h>
-#include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -102,7 +102,7 @@ int main(int argc, char** argv) {
   {
     const camruler::synth::RenderedScene scene = camruler::synth::render_scene(spec);
     std::vector<uchar> bytes;
-    cv::imencode(".jpg", scene.bgr, bytes, {cv::IMWRITE_JPEG_QUALITY, 95});
+    camruler::media::encode_image(".jpg", scene.bgr, bytes, {cv::IMWRITE_JPEG_QUALITY, 95});
     jpeg.assign(bytes.begin(), bytes.end());
   }
   malloc_trim(0);

@@ -10,9 +10,6 @@ foreach(module core media solid synth detect track measure stereo plane eval io 
 endforeach()
 target_link_libraries(camruler PRIVATE ${app_deps} CLI11::CLI11 Threads::Threads)
 camruler_declare_layers(apps/camruler - ${app_deps})
-# Transitional: the command files that still call cv::VideoCapture/VideoWriter and
-# cv::imwrite/imread directly (instead of camruler/media) need OpenCV's videoio and imgcodecs.
-target_link_libraries(camruler PRIVATE opencv_videoio opencv_imgcodecs)
 camruler_compile_options(camruler)
 target_compile_definitions(camruler PRIVATE CAMRULER_VERSION="${PROJECT_VERSION}")
 set_target_properties(camruler PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

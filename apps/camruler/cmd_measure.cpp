@@ -8,9 +8,9 @@
 #include "camruler/io/measure_photo.h"
 #include "camruler/measure/box_object.h"
 #include "camruler/measure/measure_pipeline.h"
+#include "camruler/media/image_encoding.h"
 
 #include <opencv2/core/utility.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <unistd.h>
@@ -302,7 +302,7 @@ RunFn setup_measure(CLI::App& sub) {
         const std::string ann = per_image_path(args->annotate_path, name, n);
         if (!ann.empty()) {
           try {
-            if (!cv::imwrite(ann, io::annotate_measurements(out.image, out.report, *unit)))
+            if (!media::write_image(ann, io::annotate_measurements(out.image, out.report, *unit)))
               output_failed = true;
           } catch (const cv::Exception&) {
             output_failed = true;

@@ -5,10 +5,9 @@
 
 #include "camruler/core/reference_spec.h"
 #include "camruler/io/scene_truth_json.h"
+#include "camruler/media/image_encoding.h"
 #include "camruler/synth/scene.h"
 #include "camruler/synth/wide_scene.h"
-
-#include <opencv2/imgcodecs.hpp>
 
 #include <cstdio>
 #include <filesystem>
@@ -112,7 +111,7 @@ int run_synth(const SynthArgs& a) {
     std::snprintf(name, sizeof name, "scene_%04d", i);
     const std::filesystem::path base = std::filesystem::path(a.out) / name;
     std::vector<uint8_t> jpeg = scene.jpeg;
-    if (jpeg.empty()) cv::imencode(".jpg", scene.bgr, jpeg, {cv::IMWRITE_JPEG_QUALITY, 95});
+    if (jpeg.empty()) media::encode_image(".jpg", scene.bgr, jpeg, {cv::IMWRITE_JPEG_QUALITY, 95});
     nlohmann::json truth = io::scene_truth_to_json(scene.truth);
     truth["seed"] = a.seed + uint64_t(i);
     truth["image"] = std::string(name) + ".jpg";

@@ -42,7 +42,9 @@ Cell beside_cell() {
 
 TEST(LocateBackgroundApi, TheSecondUploadIsTheEmptyCell) {
   const Cell c = beside_cell();
-  const UploadHandler handler = make_locate_handler({.calibration = c.cal});
+  LocateServiceOptions options;
+  options.calibration = c.cal;
+  const UploadHandler handler = make_locate_handler(options);
   Upload upload{png(c.scene.bgr), "image/png", "boxes.png", {}, png(c.empty.bgr)};
   const ApiReply reply = handler(upload);
   ASSERT_EQ(reply.status, 200) << reply.body.dump();
@@ -59,7 +61,8 @@ TEST(LocateBackgroundApi, TheSecondUploadIsTheEmptyCell) {
 
 TEST(LocateBackgroundApi, TheServiceBackgroundIsUsedAndABadOneRefused) {
   const Cell c = beside_cell();
-  LocateServiceOptions options{.calibration = c.cal};
+  LocateServiceOptions options;
+  options.calibration = c.cal;
   options.background = c.empty.bgr;
   const UploadHandler handler = make_locate_handler(options);
   const ApiReply reply = handler({png(c.scene.bgr), "image/png", "boxes.png", {}, {}});

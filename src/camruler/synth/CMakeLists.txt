@@ -1,1 +1,1 @@
-camruler_module(synth DEPS camruler::core camruler::media opencv_imgcodecs)
+camruler_module(synth DEPS camruler::core camruler::media)

@@ -4,9 +4,10 @@
 // Supersampled rays are cast from the camera centre through each (distorted) sub-pixel: the ideal
 // ray of a distorted pixel is found by inverting the distortion model, so the rendered image has
 // exactly the distortion that PinholeCamera::project (and hence the truth) applies.
+#include "camruler/media/image_decoding.h"
+#include "camruler/media/image_encoding.h"
 #include "camruler/synth/scene.h"
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -866,9 +867,9 @@ RenderedScene render_scene(const SceneSpec& spec) {
   RenderedScene out;
   img.convertTo(out.bgr, CV_8UC3);
   if (spec.jpeg_quality > 0) {
-    cv::imencode(".jpg", out.bgr, out.jpeg,
-                 {cv::IMWRITE_JPEG_QUALITY, std::clamp(spec.jpeg_quality, 1, 100)});
-    out.bgr = cv::imdecode(out.jpeg, cv::IMREAD_COLOR);
+    media::encode_image(".jpg", out.bgr, out.jpeg,
+                        {cv::IMWRITE_JPEG_QUALITY, std::clamp(spec.jpeg_quality, 1, 100)});
+    out.bgr = media::decode_image(out.jpeg, cv::IMREAD_COLOR);
   }
   out.truth = compute_truth(spec);
   return out;
