@@ -163,13 +163,26 @@ std::vector<cv::Point2d> circle_polygon(const cv::Point2d& centre, double radius
   return out;
 }
 
+// Both cylinder fits take the same options; only the robust cap changes with the object.
+solid::CylinderFitOptions cylinder_fit_options(double cap_px) {
+  solid::CylinderFitOptions options;
+  options.cap_px = cap_px;
+  return options;
+}
+
+// A cylinder is drawn as its two rims (`rims`: the first rim's points, then the second's).
+std::vector<std::vector<cv::Point2d>> rim_wireframe(const solid::PosedCamera& camera,
+                                                    const std::vector<cv::Point3d>& rims) {
+  const auto half = rims.begin() + std::ptrdiff_t(rims.size() / 2);
+  return {projected_loop(camera, {rims.begin(), half}), projected_loop(camera, {half, rims.end()})};
+}
+
 Candidate standing_candidate(const std::vector<cv::Point2f>& silhouette,
                              const std::vector<solid::StandingCylinder>& starts,
                              const solid::PosedCamera& camera, double cap_px) {
   Candidate c;
-  solid::CylinderFitOptions options;
-  options.cap_px = cap_px;
-  const auto fit = solid::fit_standing_cylinder(camera, silhouette, starts, options);
+  const auto fit =
+      solid::fit_standing_cylinder(camera, silhouette, starts, cylinder_fit_options(cap_px));
   if (!fit.cylinder) return c;
   const solid::StandingCylinder& y = *fit.cylinder;
   SolidMeasurement& s = c.solid;
@@ -178,9 +191,7 @@ Candidate standing_candidate(const std::vector<cv::Point2f>& silhouette,
   s.height_mm = y.height_mm;
   s.center_in_sheet = y.center_in_plane;
   s.footprint_in_sheet = circle_polygon(y.center_in_plane, y.radius_mm);
-  const auto rims = solid::rim_points(y, 48);
-  s.wireframe_in_image = {projected_loop(camera, {rims.begin(), rims.begin() + 48}),
-                          projected_loop(camera, {rims.begin() + 48, rims.end()})};
+  s.wireframe_in_image = rim_wireframe(camera, solid::rim_points(y, 48));
   c.rms_px = s.rms_px = fit.rms_px;
   return c;
 }
@@ -189,9 +200,8 @@ Candidate lying_candidate(const std::vector<cv::Point2f>& silhouette,
                           const std::vector<solid::LyingCylinder>& starts,
                           const solid::PosedCamera& camera, double cap_px) {
   Candidate c;
-  solid::CylinderFitOptions options;
-  options.cap_px = cap_px;
-  const auto fit = solid::fit_lying_cylinder(camera, silhouette, starts, options);
+  const auto fit =
+      solid::fit_lying_cylinder(camera, silhouette, starts, cylinder_fit_options(cap_px));
   if (!fit.cylinder) return c;
   const solid::LyingCylinder& y = *fit.cylinder;
   SolidMeasurement& s = c.solid;
@@ -204,9 +214,7 @@ Candidate lying_candidate(const std::vector<cv::Point2f>& silhouette,
   for (const auto& [a, b] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}})
     s.footprint_in_sheet.push_back(y.center_in_plane + axis * (a * y.length_mm / 2) +
                                    across * (b * y.radius_mm));
-  const auto rims = solid::rim_points(y, 48);
-  s.wireframe_in_image = {projected_loop(camera, {rims.begin(), rims.begin() + 48}),
-                          projected_loop(camera, {rims.begin() + 48, rims.end()})};
+  s.wireframe_in_image = rim_wireframe(camera, solid::rim_points(y, 48));
   c.rms_px = s.rms_px = fit.rms_px;
   return c;
 }

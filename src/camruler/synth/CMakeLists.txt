@@ -1,1 +1,1 @@
-camruler_module(synth DEPS camruler::core camruler::media)
+camruler_module(synth DEPS camruler::core camruler::solid camruler::media)

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <optional>
 
 namespace camruler::synth {
 namespace {
@@ -388,7 +389,11 @@ std::optional<SceneKind> parse_scene_kind(const std::string& name) {
   return std::nullopt;
 }
 
-SceneSpec solid_scene(const RandomSceneOptions& options, uint64_t seed) {
+namespace {
+
+// Camera, sheet and table of an ordinary scene with nothing on the sheet, for a scene kind that
+// places its own items; empty when the sheet leaves no room for them (a disc or a small sheet).
+std::optional<SceneSpec> bare_sheet_scene(const RandomSceneOptions& options, uint64_t seed) {
   RandomSceneOptions base = options;
   base.min_flat_objects = base.max_flat_objects = 0;
   base.max_boxes = 0;
@@ -396,7 +401,16 @@ SceneSpec solid_scene(const RandomSceneOptions& options, uint64_t seed) {
   base.allow_light_table = false;
   SceneSpec scene = random_scene(base, seed);
   const ReferenceSpec& ref = scene.sheets.front().spec;
-  if (ref.is_disc() || ref.short_mm < 140) return random_scene(options, seed);  // no room on it
+  if (ref.is_disc() || ref.short_mm < 140) return std::nullopt;
+  return scene;
+}
+
+}  // namespace
+
+SceneSpec solid_scene(const RandomSceneOptions& options, uint64_t seed) {
+  std::optional<SceneSpec> bare = bare_sheet_scene(options, seed);
+  if (!bare) return random_scene(options, seed);  // no room on it
+  SceneSpec scene = std::move(*bare);
   Draw draw(seed ^ 0x534f4c49ull);  // a second stream: the first one placed camera and sheet
   ItemBuilder builder(draw, scene);
   const int n = draw.integer(1, 3);
@@ -405,14 +419,9 @@ SceneSpec solid_scene(const RandomSceneOptions& options, uint64_t seed) {
 }
 
 SceneSpec wide_scene(const RandomSceneOptions& options, uint64_t seed) {
-  RandomSceneOptions base = options;
-  base.min_flat_objects = base.max_flat_objects = 0;
-  base.max_boxes = 0;
-  base.allow_overhang = false;
-  base.allow_light_table = false;
-  SceneSpec scene = random_scene(base, seed);
-  const ReferenceSpec& ref = scene.sheets.front().spec;
-  if (ref.is_disc() || ref.short_mm < 140) return random_scene(options, seed);  // no room on it
+  std::optional<SceneSpec> bare = bare_sheet_scene(options, seed);
+  if (!bare) return random_scene(options, seed);  // no room on it
+  SceneSpec scene = std::move(*bare);
   Draw draw(seed ^ 0x57494445ull);  // a second stream: the first one placed camera and sheet
   draw_table_and_light(draw, scene);
   ItemBuilder builder(draw, scene);

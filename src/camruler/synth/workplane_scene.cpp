@@ -1,5 +1,7 @@
 #include "camruler/synth/workplane_scene.h"
 
+#include "camruler/solid/cuboid_fit.h"
+
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -50,16 +52,8 @@ WorkplaneCamera look_at_board(const cv::Point3d& eye, const cv::Point3d& target,
 }
 
 std::array<cv::Point3d, 8> box_corners_in_board(const WorkplaneBox& b) {
-  const double c = std::cos(b.yaw_rad), s = std::sin(b.yaw_rad);
-  const double hx[4] = {-1, 1, 1, -1}, hy[4] = {-1, -1, 1, 1};
-  std::array<cv::Point3d, 8> out;
-  for (int k = 0; k < 4; ++k) {
-    const double lx = hx[k] * b.length_mm / 2, ly = hy[k] * b.width_mm / 2;
-    const cv::Point2d p = b.center_in_board + cv::Point2d(c * lx - s * ly, s * lx + c * ly);
-    out[size_t(k)] = {p.x, p.y, 0};
-    out[size_t(k) + 4] = {p.x, p.y, b.height_mm};
-  }
-  return out;
+  return solid::cuboid_corners(
+      {b.center_in_board, b.yaw_rad, b.length_mm, b.width_mm, b.height_mm});
 }
 
 namespace {
