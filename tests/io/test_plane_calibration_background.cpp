@@ -64,6 +64,9 @@ TEST(FileContentHash, SameBytesSameHashOtherBytesOtherHash) {
   EXPECT_EQ(ha->rfind("fnv1a64:", 0), 0u);
   EXPECT_EQ(ha->size(), 8u + 16u);
   EXPECT_FALSE(file_content_hash((dir / "missing.png").string()));
+  // A device named as the photo is refused, not read for ever.
+  EXPECT_FALSE(file_content_hash("/dev/zero"));
+  EXPECT_FALSE(file_content_hash(dir.string()));
 }
 
 TEST(PlaneCalibrationBackground, StoredRelativeToTheFileAndResolvedOnReading) {

@@ -3,11 +3,16 @@
 #include <array>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 
 namespace camruler::io {
 
 std::optional<std::string> file_content_hash(const std::string& path) {
+  // Only regular files end: a device or a pipe named in a calibration (/dev/zero) would be read
+  // for ever.
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;
   std::ifstream in(path, std::ios::binary);
   if (!in) return std::nullopt;
   std::uint64_t h = 14695981039346656037ull;  // FNV-1a 64-bit offset basis

@@ -8,8 +8,8 @@
 
 namespace camruler::io {
 
-// "fnv1a64:" followed by 16 lower-case hex digits; nullopt when the file cannot be read. Reads in
-// fixed-size blocks, so any file size is fine.
+// "fnv1a64:" followed by 16 lower-case hex digits; nullopt when the file cannot be read or is not
+// a regular file. Reads in fixed-size blocks, so any file size is fine.
 std::optional<std::string> file_content_hash(const std::string& path);
 
 }  // namespace camruler::io
