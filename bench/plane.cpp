@@ -41,7 +41,7 @@ const Fixture& fixture(int width, int height) {
   f.empty = synth::render_workplane(f.spec, false);
   f.scene = synth::render_workplane(f.spec, true);
   plane::BoardCalibrationOptions co;
-  co.intrinsics = plane::CameraIntrinsics{f.empty.intrinsics, {}, f.empty.bgr.size()};
+  co.intrinsics = CameraIntrinsics{f.empty.intrinsics, {}, f.empty.bgr.size()};
   const plane::BoardSpec board{f.spec.board_squares_x - 1, f.spec.board_squares_y - 1,
                                f.spec.square_mm};
   f.cal = *plane::calibrate_board(f.empty.bgr, board, co).calibration;
@@ -172,7 +172,7 @@ const BesideFixture& beside_fixture() {
       channels[size_t(c)].convertTo(channels[size_t(c)], CV_8U, 1.05 + 0.05 * c);
     cv::merge(channels, f.background);
     plane::BoardCalibrationOptions co;
-    co.intrinsics = plane::CameraIntrinsics{empty.intrinsics, {}, empty.bgr.size()};
+    co.intrinsics = CameraIntrinsics{empty.intrinsics, {}, empty.bgr.size()};
     const plane::BoardSpec board{spec.board_squares_x - 1, spec.board_squares_y - 1,
                                  spec.square_mm};
     f.cal = *plane::calibrate_board(empty.bgr, board, co).calibration;

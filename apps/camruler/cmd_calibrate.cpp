@@ -88,19 +88,18 @@ RunFn setup_calibrate(CLI::App& sub) {
       std::cerr << "camruler calibrate: " << report.reason << ".\n";
       return int(kExitNoReference);
     }
-    const cv::Mat& K = report.calibration.camera_matrix;
+    const cv::Matx33d& K = report.calibration.intrinsics.camera_matrix;
     if (o->json) {
       nlohmann::json j;
       j["views_found"] = views.size();
       j["frames"] = frames;
       j["image_size"] = {size.width, size.height};
       j["rms_px"] = report.calibration.rms_px;
-      j["fx"] = K.at<double>(0, 0);
-      j["fy"] = K.at<double>(1, 1);
-      j["cx"] = K.at<double>(0, 2);
-      j["cy"] = K.at<double>(1, 2);
-      j["distortion"] = std::vector<double>(report.calibration.distortion.begin<double>(),
-                                            report.calibration.distortion.end<double>());
+      j["fx"] = K(0, 0);
+      j["fy"] = K(1, 1);
+      j["cx"] = K(0, 2);
+      j["cy"] = K(1, 2);
+      j["distortion"] = report.calibration.intrinsics.distortion;
       j["coverage"] = report.coverage;
       for (size_t i = 0; i < views.size(); ++i)
         j["views"].push_back({{"view", names[i]}, {"rms_px", report.view_rms_px[i]}});
@@ -111,9 +110,8 @@ RunFn setup_calibrate(CLI::App& sub) {
       std::cout << "board found in " << views.size() << " of " << frames << " image(s), "
                 << size.width << "x" << size.height << "\n";
       std::cout << "RMS reprojection error: " << fixed(report.calibration.rms_px, 3) << " px\n";
-      std::cout << "fx " << fixed(K.at<double>(0, 0), 2) << "  fy " << fixed(K.at<double>(1, 1), 2)
-                << "  cx " << fixed(K.at<double>(0, 2), 2) << "  cy "
-                << fixed(K.at<double>(1, 2), 2) << " px\n";
+      std::cout << "fx " << fixed(K(0, 0), 2) << "  fy " << fixed(K(1, 1), 2) << "  cx "
+                << fixed(K(0, 2), 2) << "  cy " << fixed(K(1, 2), 2) << " px\n";
       std::cout << "coverage: " << int(report.coverage * 100) << "% of the image\n";
       for (size_t i = 0; i < views.size(); ++i)
         std::cout << "  view " << i + 1 << " " << names[i] << ": "

@@ -273,7 +273,7 @@ int run_eval_locate(const EvalLocateArgs& a) {
     plane::BoardCalibrationOptions cal_options;
     cal_options.finder = *finder;
     if (!a.no_intrinsics)
-      cal_options.intrinsics = plane::CameraIntrinsics{empty.intrinsics, {}, empty.bgr.size()};
+      cal_options.intrinsics = CameraIntrinsics{empty.intrinsics, {}, empty.bgr.size()};
     const auto cal = plane::calibrate_board(empty.bgr, board, cal_options);
     if (!cal.calibration) {
       ++scores.no_board;
@@ -400,7 +400,7 @@ int run_eval_locate_dataset(const EvalLocateArgs& a, const plane::LocateOptions&
       plane::BoardCalibrationOptions cal_options;
       cal_options.finder = *finder;
       if (a.true_intrinsics) {
-        plane::CameraIntrinsics k;
+        CameraIntrinsics k;
         k.camera_matrix = matx33(truth.at("camera").at("K"));
         k.distortion = truth.at("camera").at("dist").get<std::vector<double>>();
         k.image_size = empty_bgr.size();

@@ -74,14 +74,14 @@ int run_locate(const LocateArgs& a) {
       return kExitUsage;
     }
   }
-  std::optional<plane::CameraIntrinsics> intrinsics;
+  std::optional<CameraIntrinsics> intrinsics;
   if (!a.calib.empty()) {
     auto read = io::read_camera_intrinsics(a.calib);
     if (auto* e = std::get_if<std::string>(&read)) {
       std::cerr << me << *e << ".\n";
       return kExitInput;
     }
-    intrinsics = std::get<plane::CameraIntrinsics>(read);
+    intrinsics = std::get<CameraIntrinsics>(read);
   }
   if (!a.model.empty() && !a.seg_model.empty()) {
     std::cerr << me << "give --model (boxes) or --seg-model (top faces and sides), not both.\n";

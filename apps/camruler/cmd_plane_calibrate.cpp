@@ -73,7 +73,7 @@ int run_plane_calibrate(const PlaneCalibrateArgs& a) {
       std::cerr << me << *e << ".\n";
       return kExitInput;
     }
-    options.intrinsics = std::get<plane::CameraIntrinsics>(intrinsics);
+    options.intrinsics = std::get<CameraIntrinsics>(intrinsics);
   }
   auto loaded = io::load_image(a.image);
   if (auto* e = std::get_if<io::LoadError>(&loaded)) {
@@ -112,7 +112,7 @@ int run_plane_calibrate(const PlaneCalibrateArgs& a) {
   std::printf("homography fit: %.3f mm RMS; paper's ratio r = %.4f mm/px\n", c.rms_mm, c.mm_per_px);
   if (c.pose)
     std::printf("camera: tilt %.1f deg, f %.1f px (%s)\n", c.pose->tilt_deg,
-                c.pose->camera_matrix(0, 0),
+                c.pose->intrinsics.camera_matrix(0, 0),
                 c.pose->from_given_intrinsics ? "given intrinsics" : "estimated from the board");
   else
     std::printf("camera: pose unknown (seen nearly straight down; give --calib for the pose)\n");

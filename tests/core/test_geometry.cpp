@@ -94,8 +94,8 @@ TEST(CameraFromHomography, RecoversFocalAndPose) {
   auto pose = pose_from_homography(H, K);
   ASSERT_TRUE(pose);
   for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(pose->rotation_cam_from_plane(r, c), R(r, c), 1e-9);
-  EXPECT_NEAR(cv::norm(pose->translation_cam_from_plane - t), 0.0, 1e-6);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(pose->rotation(r, c), R(r, c), 1e-9);
+  EXPECT_NEAR(cv::norm(pose->translation - t), 0.0, 1e-6);
 }
 
 TEST(CameraFromHomography, FrontoParallelHasNoFocal) {

@@ -58,8 +58,8 @@ TEST(FuzzRegressions, PlaneCalibrationWithALyingMatrixIsAnError) {
       written("intrinsics.yml", std::string("%YAML:1.0\n---\ncamera_matrix: ") + kCameraMatrix +
                                     "distortion_coefficients: " + kLyingMatrix);
   auto read = read_camera_intrinsics(intrinsics);
-  ASSERT_TRUE(std::holds_alternative<plane::CameraIntrinsics>(read));
-  EXPECT_TRUE(std::get<plane::CameraIntrinsics>(read).distortion.empty());
+  ASSERT_TRUE(std::holds_alternative<CameraIntrinsics>(read));
+  EXPECT_TRUE(std::get<CameraIntrinsics>(read).distortion.empty());
 }
 
 TEST(FuzzRegressions, StrayYamlDirectivesAndMarkersAreAnErrorNotAHang) {

@@ -92,7 +92,7 @@ TEST(BoardCalibration, PoseFromGivenIntrinsicsMatchesTheCamera) {
   EXPECT_TRUE(pose.from_given_intrinsics);
   EXPECT_NEAR(pose.tilt_deg, scene.tilt_deg, 0.3);
   // The camera's height above the plane, seen through either frame.
-  const cv::Vec3d c = -(pose.rotation_cam_from_plane.t() * pose.translation_cam_from_plane);
+  const cv::Vec3d c = -(pose.cam_from_plane.rotation.t() * pose.cam_from_plane.translation);
   EXPECT_NEAR(std::abs(c[2]), spec.camera.center_in_board().z, 2.0);
   EXPECT_EQ(c[2] > 0 ? 1 : -1, report.calibration->up_sign);
   // A point 30 mm above the plane projects where the camera puts it.
@@ -111,7 +111,7 @@ TEST(BoardCalibration, EstimatedFocalIsCloseWithoutIntrinsics) {
   const auto report = calibrate_board(scene.bgr, board_of(spec), {});
   ASSERT_TRUE(report.calibration && report.calibration->pose);
   EXPECT_FALSE(report.calibration->pose->from_given_intrinsics);
-  EXPECT_NEAR(report.calibration->pose->camera_matrix(0, 0), spec.camera.f_px,
+  EXPECT_NEAR(report.calibration->pose->intrinsics.camera_matrix(0, 0), spec.camera.f_px,
               0.03 * spec.camera.f_px);
 }
 

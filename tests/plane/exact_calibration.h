@@ -11,16 +11,16 @@ inline PlaneCalibration calibration_of(const synth::WorkplaneCamera& cam) {
   PlaneCalibration cal;
   cal.image_size = {cam.width, cam.height};
   CameraPose pose;
-  pose.camera_matrix = cam.intrinsics();
-  pose.rotation_cam_from_plane = cam.rotation_cam_from_board;
-  pose.translation_cam_from_plane = cam.translation_cam_from_board;
+  pose.intrinsics.camera_matrix = cam.intrinsics();
+  pose.cam_from_plane.rotation = cam.cam_from_board.rotation;
+  pose.cam_from_plane.translation = cam.cam_from_board.translation;
   pose.from_given_intrinsics = true;
   cal.pose = pose;
   cal.up_sign = 1;
-  const cv::Matx33d& r = pose.rotation_cam_from_plane;
-  const cv::Vec3d& t = pose.translation_cam_from_plane;
+  const cv::Matx33d& r = pose.cam_from_plane.rotation;
+  const cv::Vec3d& t = pose.cam_from_plane.translation;
   const cv::Matx33d image_from_plane =
-      pose.camera_matrix *
+      pose.intrinsics.camera_matrix *
       cv::Matx33d(r(0, 0), r(0, 1), t[0], r(1, 0), r(1, 1), t[1], r(2, 0), r(2, 1), t[2]);
   cal.plane_from_image = image_from_plane.inv();
   return cal;

@@ -15,8 +15,8 @@ namespace {
 void box_edges(const PlaneCalibration& cal, const Cuboid& box, bool round,
                std::vector<cv::Point2d>& upper, std::vector<cv::Point2d>& lower) {
   const auto k = cuboid_corners(box);
-  const cv::Matx33d rt = cal.pose->rotation_cam_from_plane.t();
-  const cv::Vec3d eye = -(rt * cal.pose->translation_cam_from_plane);
+  const cv::Matx33d rt = cal.pose->cam_from_plane.rotation.t();
+  const cv::Vec3d eye = -(rt * cal.pose->cam_from_plane.translation);
   auto px = [&](const cv::Point3d& p) {
     cv::Point2d q = *pixel_from_plane(cal, p);
     if (round) q = {std::round(q.x), std::round(q.y)};

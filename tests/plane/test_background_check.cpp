@@ -71,7 +71,7 @@ TEST(BackgroundCheck, TheSameCameraPasses) {
 TEST(BackgroundCheck, TheCornerTestAloneSeesANudgedCamera) {
   const Cell cell = calibrated_cell(46);
   synth::WorkplaneSceneSpec moved = cell.spec;
-  moved.camera.translation_cam_from_board += cv::Vec3d(2.0, 1.0, 0);
+  moved.camera.cam_from_board.translation += cv::Vec3d(2.0, 1.0, 0);
   BackgroundCheckOptions local_only;
   local_only.search_whole_photo = false;
   const auto check = check_background(photo_again(moved, true), cell.calibration, local_only);
@@ -85,7 +85,7 @@ TEST(BackgroundCheck, AMovedCameraIsRefused) {
   for (double shift_mm : {3.0, 40.0}) {  // a nudge of a few pixels, and a different view
     SCOPED_TRACE(shift_mm);
     synth::WorkplaneSceneSpec moved = cell.spec;
-    moved.camera.translation_cam_from_board += cv::Vec3d(shift_mm, 0, 0);
+    moved.camera.cam_from_board.translation += cv::Vec3d(shift_mm, 0, 0);
     const cv::Point3d centre(110, 80, 0);
     const double image_shift =
         cv::norm(*moved.camera.project(centre) - *cell.spec.camera.project(centre));
@@ -110,8 +110,8 @@ TEST(BackgroundCheck, AShiftByWholeSquaresIsRefusedWithoutTheSearch) {
   for (int squares : {1, 2}) {
     SCOPED_TRACE(squares);
     synth::WorkplaneSceneSpec moved = cell.spec;
-    moved.camera.translation_cam_from_board -=
-        moved.camera.rotation_cam_from_board * cv::Vec3d(squares * cell.spec.square_mm, 0, 0);
+    moved.camera.cam_from_board.translation -=
+        moved.camera.cam_from_board.rotation * cv::Vec3d(squares * cell.spec.square_mm, 0, 0);
     const auto check = check_background(photo_again(moved, false), cell.calibration, local_only);
     EXPECT_FALSE(check.matches) << check.corners_compared << " corners, median "
                                 << check.median_shift_px << " px";

@@ -114,18 +114,16 @@ TEST(StereoCalibrationFile, BadFilesGetASentence) {
 }
 
 TEST(CameraCalibrationFile, RoundTrips) {
-  stereo::CameraCalibration c{{1280, 720},
-                              (cv::Mat_<double>(3, 3) << 900, 0, 640, 0, 900, 360, 0, 0, 1),
-                              (cv::Mat_<double>(1, 5) << -0.2, 0.05, 0, 0, 0.01),
-                              0.25};
+  stereo::CameraCalibration c{
+      {{900, 0, 640, 0, 900, 360, 0, 0, 1}, {-0.2, 0.05, 0, 0, 0.01}, {1280, 720}}, 0.25};
   const std::string path = temp_path("cam.yml");
   ASSERT_EQ(io::write_camera_calibration(path, c), "");
   auto r = io::read_camera_calibration(path);
   ASSERT_TRUE(std::holds_alternative<stereo::CameraCalibration>(r));
   const auto& rc = std::get<stereo::CameraCalibration>(r);
-  EXPECT_EQ(rc.image_size, c.image_size);
-  expect_same(rc.camera_matrix, c.camera_matrix);
-  expect_same(rc.distortion, c.distortion);
+  EXPECT_EQ(rc.intrinsics.image_size, c.intrinsics.image_size);
+  EXPECT_EQ(rc.intrinsics.camera_matrix, c.intrinsics.camera_matrix);
+  EXPECT_EQ(rc.intrinsics.distortion, c.intrinsics.distortion);
   EXPECT_DOUBLE_EQ(rc.rms_px, 0.25);
   std::filesystem::remove(path);
 }

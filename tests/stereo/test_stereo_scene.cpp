@@ -32,10 +32,10 @@ TEST(StereoRig, ARotatedRightCameraFollowsOpenCvsConvention) {
   rig.right_rotation_rad = {0.01, -0.02, 0.005};
   const synth::PinholeCamera right = rig.right();
   const cv::Point3d p(40, 30, 0);
-  const cv::Vec3d in_left = rig.left.rotation_cam_from_world * cv::Vec3d(p.x, p.y, p.z) +
-                            rig.left.translation_cam_from_world;
+  const cv::Vec3d in_left = rig.left.cam_from_world.rotation * cv::Vec3d(p.x, p.y, p.z) +
+                            rig.left.cam_from_world.translation;
   const cv::Vec3d in_right =
-      right.rotation_cam_from_world * cv::Vec3d(p.x, p.y, p.z) + right.translation_cam_from_world;
+      right.cam_from_world.rotation * cv::Vec3d(p.x, p.y, p.z) + right.cam_from_world.translation;
   const cv::Vec3d via =
       rig.rotation_right_from_left() * in_left + rig.translation_right_from_left();
   EXPECT_LT(cv::norm(in_right - via), 1e-9);

@@ -21,9 +21,9 @@ TEST(PinholeCamera, ProjectMatchesOpenCvProjectPoints) {
   std::vector<cv::Point3d> world;
   for (int i = 0; i < 50; ++i) world.emplace_back(u(rng), u(rng), std::abs(u(rng)) / 3);
   cv::Mat rvec;
-  cv::Rodrigues(cv::Mat(cam.rotation_cam_from_world), rvec);
+  cv::Rodrigues(cv::Mat(cam.cam_from_world.rotation), rvec);
   std::vector<cv::Point2d> expected;
-  cv::projectPoints(world, rvec, cv::Mat(cam.translation_cam_from_world), cv::Mat(cam.intrinsics()),
+  cv::projectPoints(world, rvec, cv::Mat(cam.cam_from_world.translation), cv::Mat(cam.intrinsics()),
                     cv::Mat(cam.distortion), expected);
   for (size_t i = 0; i < world.size(); ++i) {
     const auto p = cam.project(world[i]);
@@ -41,7 +41,7 @@ TEST(PinholeCamera, PointBehindCameraHasNoProjection) {
 
 TEST(LookAt, TiltZeroLooksStraightDownWithWorldXToTheRight) {
   const PinholeCamera cam = look_at({12, -7, 480}, {12, -7, 0}, 0, 1300, 1600, 1200);
-  const cv::Matx33d r = cam.rotation_cam_from_world;
+  const cv::Matx33d r = cam.cam_from_world.rotation;
   EXPECT_NEAR(cv::determinant(r), 1.0, 1e-12);
   const cv::Matx33d should_be_eye = r * r.t();
   for (int i = 0; i < 3; ++i)

@@ -127,12 +127,12 @@ TEST(RandomScene, SameSeedSameSceneOtherSeedOtherScene) {
   o.max_boxes = 1;
   const SceneSpec a = random_scene(o, 77), b = random_scene(o, 77), c = random_scene(o, 78);
   EXPECT_EQ(a.camera.fx, b.camera.fx);
-  EXPECT_EQ(a.camera.translation_cam_from_world, b.camera.translation_cam_from_world);
+  EXPECT_EQ(a.camera.cam_from_world.translation, b.camera.cam_from_world.translation);
   ASSERT_EQ(a.flat_objects.size(), b.flat_objects.size());
   for (size_t i = 0; i < a.flat_objects.size(); ++i)
     EXPECT_EQ(a.flat_objects[i].outline_in_world, b.flat_objects[i].outline_in_world);
   EXPECT_EQ(a.texture_seed, b.texture_seed);
-  EXPECT_NE(a.camera.translation_cam_from_world, c.camera.translation_cam_from_world);
+  EXPECT_NE(a.camera.cam_from_world.translation, c.camera.cam_from_world.translation);
 }
 
 TEST(RandomScene, LightingIsTheRequestedOneOrDrawnFromAllFive) {

@@ -149,8 +149,8 @@ TEST(SceneTruthJson, RoundTripIsExact) {
   EXPECT_EQ(back->image_size, t.image_size);
   EXPECT_EQ(back->intrinsics, t.intrinsics);
   EXPECT_EQ(back->distortion, t.distortion);
-  EXPECT_EQ(back->rotation_cam_from_world, t.rotation_cam_from_world);
-  EXPECT_EQ(back->translation_cam_from_world, t.translation_cam_from_world);
+  EXPECT_EQ(back->cam_from_world.rotation, t.cam_from_world.rotation);
+  EXPECT_EQ(back->cam_from_world.translation, t.cam_from_world.translation);
   ASSERT_EQ(back->sheet_corners_in_image.size(), t.sheet_corners_in_image.size());
   EXPECT_EQ(back->sheet_corners_in_image[0], t.sheet_corners_in_image[0]);
   ASSERT_EQ(back->objects.size(), t.objects.size());

@@ -39,8 +39,8 @@ TEST(WideScene, ASeedReproducesItsScene) {
   EXPECT_EQ(a.cylinders.size(), b.cylinders.size());
   EXPECT_EQ(a.table, b.table);
   EXPECT_EQ(a.light_tint, b.light_tint);
-  EXPECT_EQ(a.camera.rotation_cam_from_world, b.camera.rotation_cam_from_world);
-  EXPECT_NE(a.camera.rotation_cam_from_world, c.camera.rotation_cam_from_world);
+  EXPECT_EQ(a.camera.cam_from_world.rotation, b.camera.cam_from_world.rotation);
+  EXPECT_NE(a.camera.cam_from_world.rotation, c.camera.cam_from_world.rotation);
 }
 
 TEST(WideScene, TheDefaultGeneratorIsUntouched) {

@@ -36,8 +36,8 @@ double axis_scale_ratio(const cv::Matx33d& image_from_plane, const cv::Matx33d& 
   return n2 / n1;
 }
 
-std::optional<PlanePose> pose_from_homography(const cv::Matx33d& image_from_plane,
-                                              const cv::Matx33d& K) {
+std::optional<Rigid3d> pose_from_homography(const cv::Matx33d& image_from_plane,
+                                            const cv::Matx33d& K) {
   cv::Matx33d M = K.inv() * image_from_plane;
   cv::Vec3d m1(M(0, 0), M(1, 0), M(2, 0)), m2(M(0, 1), M(1, 1), M(2, 1)),
       m3(M(0, 2), M(1, 2), M(2, 2));
@@ -52,19 +52,17 @@ std::optional<PlanePose> pose_from_homography(const cv::Matx33d& image_from_plan
   cv::SVD svd(cv::Mat(R), cv::SVD::FULL_UV);
   cv::Mat Rm = svd.u * svd.vt;
   if (cv::determinant(Rm) < 0) return std::nullopt;
-  PlanePose pose;
-  pose.rotation_cam_from_plane = cv::Matx33d(Rm);
-  pose.translation_cam_from_plane = t;
-  return pose;
+  return Rigid3d{cv::Matx33d(Rm), t};
 }
 
-cv::Matx33d image_from_raised_plane(const PlanePose& pose, const cv::Matx33d& K, double height_mm) {
-  const cv::Matx33d& R = pose.rotation_cam_from_plane;
+cv::Matx33d image_from_raised_plane(const Rigid3d& cam_from_plane, const cv::Matx33d& K,
+                                    double height_mm) {
+  const cv::Matx33d& R = cam_from_plane.rotation;
   // Sheet frame z = r1 x r2 points away from the camera for a non-mirrored view, so "up"
   // (towards the camera) is -z: a raised point is (X, Y, -h).
   cv::Vec3d r3(R(0, 2), R(1, 2), R(2, 2));
-  const cv::Vec3d camera_side = pose.translation_cam_from_plane.dot(r3) > 0 ? -r3 : r3;
-  const cv::Vec3d t = pose.translation_cam_from_plane + height_mm * camera_side;
+  const cv::Vec3d camera_side = cam_from_plane.translation.dot(r3) > 0 ? -r3 : r3;
+  const cv::Vec3d t = cam_from_plane.translation + height_mm * camera_side;
   const cv::Matx33d P(R(0, 0), R(0, 1), t[0], R(1, 0), R(1, 1), t[1], R(2, 0), R(2, 1), t[2]);
   return K * P;
 }

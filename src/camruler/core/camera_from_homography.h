@@ -4,6 +4,8 @@
 // `image_from_plane` maps metric plane coordinates (mm) to pixels: x_img ~ K [r1 r2 t] (X, Y, 1).
 #pragma once
 
+#include "camruler/core/rigid3d.h"
+
 #include <opencv2/core.hpp>
 
 #include <optional>
@@ -21,18 +23,14 @@ std::optional<double> focal_from_homography(const cv::Matx33d& image_from_plane,
 // length: the true aspect of a rectangle mapped from the unit square.
 double axis_scale_ratio(const cv::Matx33d& image_from_plane, const cv::Matx33d& intrinsics);
 
-struct PlanePose {
-  cv::Matx33d rotation_cam_from_plane;   // columns r1 r2 r3, r3 = r1 x r2
-  cv::Vec3d translation_cam_from_plane;  // plane origin in the camera frame (mm)
-};
-
-// Pose of the plane in the camera frame (plane in front of the camera). nullopt if degenerate.
-std::optional<PlanePose> pose_from_homography(const cv::Matx33d& image_from_plane,
-                                              const cv::Matx33d& intrinsics);
+// cam_from_plane: the rotation's columns are r1 r2 r3 (r3 = r1 x r2), the translation is the plane
+// origin in the camera frame (mm), in front of the camera. nullopt if degenerate.
+std::optional<Rigid3d> pose_from_homography(const cv::Matx33d& image_from_plane,
+                                            const cv::Matx33d& intrinsics);
 
 // Homography from the plane parallel to the sheet at `height_mm` towards the camera, in the
 // sheet's metric coordinates, to the image.
-cv::Matx33d image_from_raised_plane(const PlanePose& pose, const cv::Matx33d& intrinsics,
+cv::Matx33d image_from_raised_plane(const Rigid3d& cam_from_plane, const cv::Matx33d& intrinsics,
                                     double height_mm);
 
 }  // namespace camruler

@@ -20,10 +20,10 @@ bool project(const plane::PlaneCalibration& cal, const cv::Point3d& p, cv::Point
     return true;
   }
   const plane::CameraPose& pose = *cal.pose;
-  const cv::Vec3d c = pose.rotation_cam_from_plane * cv::Vec3d(p.x, p.y, p.z * cal.up_sign) +
-                      pose.translation_cam_from_plane;
+  const cv::Vec3d c = pose.cam_from_plane.rotation * cv::Vec3d(p.x, p.y, p.z * cal.up_sign) +
+                      pose.cam_from_plane.translation;
   if (c[2] <= 1e-6) return false;
-  const cv::Vec3d q = pose.camera_matrix * c;
+  const cv::Vec3d q = pose.intrinsics.camera_matrix * c;
   out = {q[0] / q[2], q[1] / q[2]};
   return true;
 }

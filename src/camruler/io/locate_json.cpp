@@ -49,9 +49,9 @@ nlohmann::json plane_calibration_to_json(const plane::PlaneCalibration& c) {
   j["plane_from_image"] = h;
   if (c.pose) {
     const cv::Vec3d center =
-        -(c.pose->rotation_cam_from_plane.t() * c.pose->translation_cam_from_plane);
+        -(c.pose->cam_from_plane.rotation.t() * c.pose->cam_from_plane.translation);
     j["camera"] = {{"from_given_intrinsics", c.pose->from_given_intrinsics},
-                   {"focal_px", c.pose->camera_matrix(0, 0)},
+                   {"focal_px", c.pose->intrinsics.camera_matrix(0, 0)},
                    {"tilt_deg", c.pose->tilt_deg},
                    {"center_in_plane_mm", {center[0], center[1], center[2] * c.up_sign}}};
   } else {

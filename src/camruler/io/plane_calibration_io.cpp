@@ -129,10 +129,10 @@ std::string write_plane_calibration(const std::string& path, const plane::PlaneC
     fs << "corners_in_image" << corners;
     fs << "rms_mm" << c.rms_mm << "up_sign" << c.up_sign;
     if (c.pose) {
-      fs << "camera_matrix" << cv::Mat(c.pose->camera_matrix);
-      fs << "distortion_coefficients" << cv::Mat(c.pose->distortion, true);
-      fs << "rotation_cam_from_plane" << cv::Mat(c.pose->rotation_cam_from_plane);
-      fs << "translation_cam_from_plane" << cv::Mat(c.pose->translation_cam_from_plane);
+      fs << "camera_matrix" << cv::Mat(c.pose->intrinsics.camera_matrix);
+      fs << "distortion_coefficients" << cv::Mat(c.pose->intrinsics.distortion, true);
+      fs << "rotation_cam_from_plane" << cv::Mat(c.pose->cam_from_plane.rotation);
+      fs << "translation_cam_from_plane" << cv::Mat(c.pose->cam_from_plane.translation);
       fs << "pose_from_given_intrinsics" << int(c.pose->from_given_intrinsics);
       fs << "tilt_deg" << c.pose->tilt_deg;
     }
@@ -193,17 +193,17 @@ std::variant<plane::PlaneCalibration, std::string> read_plane_calibration(const 
     if (!size_ok || !c.board.valid() || c.corners_along_x < 2 || c.corners_along_y < 2)
       return path + " is incomplete (image size, board or corner counts missing)";
     plane::CameraPose pose;
-    if (read_matx(fs["camera_matrix"], pose.camera_matrix) &&
-        read_matx(fs["rotation_cam_from_plane"], pose.rotation_cam_from_plane)) {
+    if (read_matx(fs["camera_matrix"], pose.intrinsics.camera_matrix) &&
+        read_matx(fs["rotation_cam_from_plane"], pose.cam_from_plane.rotation)) {
       cv::Matx31d t;
       if (!read_matx(fs["translation_cam_from_plane"], t))
         return path + " has a pose without translation";
-      pose.translation_cam_from_plane = {t(0), t(1), t(2)};
+      pose.cam_from_plane.translation = {t(0), t(1), t(2)};
       cv::Mat d;
       read_small_matrix(fs["distortion_coefficients"], d);
       if (!d.empty()) {
         d.reshape(1).convertTo(d, CV_64F);
-        pose.distortion.assign(d.begin<double>(), d.end<double>());
+        pose.intrinsics.distortion.assign(d.begin<double>(), d.end<double>());
       }
       int given = 0;
       fs["pose_from_given_intrinsics"] >> given;
@@ -220,12 +220,12 @@ std::variant<plane::PlaneCalibration, std::string> read_plane_calibration(const 
   }
 }
 
-std::variant<plane::CameraIntrinsics, std::string> read_camera_intrinsics(const std::string& path) {
+std::variant<CameraIntrinsics, std::string> read_camera_intrinsics(const std::string& path) {
   if (!std::filesystem::exists(path)) return "the intrinsics file " + path + " does not exist";
   try {
     cv::FileStorage fs;
     if (!open_calibration_file(path, fs)) return path + " is not a readable YAML/XML file";
-    plane::CameraIntrinsics in;
+    CameraIntrinsics in;
     const char* k_keys[] = {"camera_matrix", "M1", "K"};
     const char* d_keys[] = {"distortion_coefficients", "D1", "D"};
     bool found = false;

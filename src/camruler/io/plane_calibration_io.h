@@ -32,6 +32,6 @@ std::variant<plane::BackgroundReference, std::string> describe_background_file(
 // a sentence saying what changed. The image's size is the caller's to check once decoded.
 std::string verify_background_file(const plane::BackgroundReference& background);
 
-std::variant<plane::CameraIntrinsics, std::string> read_camera_intrinsics(const std::string& path);
+std::variant<CameraIntrinsics, std::string> read_camera_intrinsics(const std::string& path);
 
 }  // namespace camruler::io

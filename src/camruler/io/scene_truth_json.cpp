@@ -90,10 +90,10 @@ json scene_truth_to_json(const synth::SceneTruth& t) {
           {"image_size", {t.image_size.width, t.image_size.height}},
           {"intrinsics", matrix(t.intrinsics)},
           {"distortion", dist},
-          {"rotation_cam_from_world", matrix(t.rotation_cam_from_world)},
+          {"rotation_cam_from_world", matrix(t.cam_from_world.rotation)},
           {"translation_cam_from_world",
-           {t.translation_cam_from_world[0], t.translation_cam_from_world[1],
-            t.translation_cam_from_world[2]}},
+           {t.cam_from_world.translation[0], t.cam_from_world.translation[1],
+            t.cam_from_world.translation[2]}},
           {"tilt_deg", t.tilt_deg},
           {"lighting", t.lighting},
           {"table", t.table},
@@ -113,10 +113,10 @@ std::optional<synth::SceneTruth> scene_truth_from_json(const json& j, std::strin
     if (j.contains("distortion"))
       for (int i = 0; i < 5; ++i) t.distortion[i] = j["distortion"].at(i).get<double>();
     if (j.contains("rotation_cam_from_world"))
-      t.rotation_cam_from_world = to_matrix<3, 3>(j["rotation_cam_from_world"]);
+      t.cam_from_world.rotation = to_matrix<3, 3>(j["rotation_cam_from_world"]);
     if (j.contains("translation_cam_from_world"))
       for (int i = 0; i < 3; ++i)
-        t.translation_cam_from_world[i] = j["translation_cam_from_world"].at(i).get<double>();
+        t.cam_from_world.translation[i] = j["translation_cam_from_world"].at(i).get<double>();
     t.tilt_deg = j.value("tilt_deg", 0.0);
     t.lighting = j.value("lighting", std::string());
     t.table = j.value("table", std::string());

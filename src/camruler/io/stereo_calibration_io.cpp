@@ -143,9 +143,11 @@ std::string write_camera_calibration(const std::string& path, const stereo::Came
   cv::FileStorage fs;
   try {
     if (!fs.open(path, cv::FileStorage::WRITE)) return "cannot write " + path;
-    fs << "image_width" << c.image_size.width << "image_height" << c.image_size.height;
-    write_if(fs, "camera_matrix", c.camera_matrix);
-    write_if(fs, "distortion_coefficients", c.distortion);
+    const auto& k = c.intrinsics;
+    fs << "image_width" << k.image_size.width << "image_height" << k.image_size.height;
+    write_if(fs, "camera_matrix", cv::Mat(k.camera_matrix));
+    if (!k.distortion.empty())
+      write_if(fs, "distortion_coefficients", cv::Mat(k.distortion).reshape(1, 1));
     write_if(fs, "avg_reprojection_error", c.rms_px);
     fs.release();
   } catch (const cv::Exception& e) {
@@ -162,12 +164,15 @@ std::variant<stereo::CameraCalibration, std::string> read_camera_calibration(
   } catch (const std::exception&) {
     return open_error(path);
   }
-  stereo::CameraCalibration c;
-  if (!read_mat(fs, "camera_matrix", c.camera_matrix) ||
-      !read_mat(fs, "distortion_coefficients", c.distortion) || c.camera_matrix.empty() ||
-      !shape_is(c.camera_matrix, 3, 3) || !is_distortion(c.distortion))
+  cv::Mat camera_matrix, distortion;
+  if (!read_mat(fs, "camera_matrix", camera_matrix) ||
+      !read_mat(fs, "distortion_coefficients", distortion) || camera_matrix.empty() ||
+      !shape_is(camera_matrix, 3, 3) || !is_distortion(distortion))
     return "calibration file " + path + " lacks a 3x3 camera_matrix and distortion_coefficients";
-  c.image_size =
+  stereo::CameraCalibration c;
+  c.intrinsics.camera_matrix = cv::Matx33d(camera_matrix);
+  if (!distortion.empty()) c.intrinsics.distortion = distortion.reshape(1, 1);
+  c.intrinsics.image_size =
       cv::Size(int(read_double(fs, "image_width", 0)), int(read_double(fs, "image_height", 0)));
   c.rms_px = read_double(fs, "avg_reprojection_error", c.rms_px);
   return c;

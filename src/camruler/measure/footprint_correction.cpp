@@ -8,11 +8,11 @@ namespace camruler::measure {
 
 std::vector<cv::Point2d> correct_footprint(const std::vector<cv::Point2d>& contour_in_image,
                                            const PlaneHomography& sheet_from_image,
-                                           const PlanePose& pose, const cv::Matx33d& K,
+                                           const Rigid3d& cam_from_sheet, const cv::Matx33d& K,
                                            double height_mm) {
   const std::vector<cv::Point2d> at_base = sheet_from_image.map(contour_in_image);
   const PlaneHomography raised_from_image =
-      PlaneHomography(image_from_raised_plane(pose, K, height_mm)).inverse();
+      PlaneHomography(image_from_raised_plane(cam_from_sheet, K, height_mm)).inverse();
   const std::vector<cv::Point2d> at_top = raised_from_image.map(contour_in_image);
   // Intersect by rasterising both at 20 px/mm.
   const double r = 20.0;

@@ -19,7 +19,7 @@ namespace camruler::measure {
 // `contour_in_image`: silhouette (px). Returns the corrected outline in sheet mm.
 std::vector<cv::Point2d> correct_footprint(const std::vector<cv::Point2d>& contour_in_image,
                                            const PlaneHomography& sheet_from_image,
-                                           const PlanePose& pose, const cv::Matx33d& intrinsics,
-                                           double height_mm);
+                                           const Rigid3d& cam_from_sheet,
+                                           const cv::Matx33d& intrinsics, double height_mm);
 
 }  // namespace camruler::measure

@@ -162,12 +162,12 @@ SheetDetection sheet_from_given_corners(const std::array<cv::Point2d, 4>& corner
   return sheet;
 }
 
-solid::PosedCamera sheet_camera(const PlanePose& pose, const cv::Matx33d& K) {
+solid::PosedCamera sheet_camera(const Rigid3d& pose, const cv::Matx33d& K) {
   return {K,
-          pose.rotation_cam_from_plane,
-          pose.translation_cam_from_plane,
+          pose.rotation,
+          pose.translation,
           {},
-          solid::camera_side_sign(pose.rotation_cam_from_plane, pose.translation_cam_from_plane)};
+          solid::camera_side_sign(pose.rotation, pose.translation)};
 }
 
 // The object's 3D shape from its silhouette: a box or a cylinder replaces its footprint by the
@@ -391,7 +391,7 @@ MeasureReport measure_image(const cv::Mat& bgr, const MeasureOptions& options) {
       known_focal = f->focal_px;
   const double focal = known_focal.value_or(kAssumedFocalShare * std::max(bgr.cols, bgr.rows));
   const cv::Matx33d K(focal, 0, principal.x, 0, focal, principal.y, 0, 0, 1);
-  const std::optional<PlanePose> pose = pose_from_homography(image_from_sheet.matrix(), K);
+  const std::optional<Rigid3d> pose = pose_from_homography(image_from_sheet.matrix(), K);
   if (options.object_height_mm && !known_focal)
     report.notes.push_back(
         "focal length unknown (sheet seen nearly straight on, no EXIF): assumed 0.9 x image "

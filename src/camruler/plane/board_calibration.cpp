@@ -99,19 +99,19 @@ std::optional<CameraPose> pose_from_homography(const cv::Matx33d& image_from_pla
   cv::Mat rot = svd.u * svd.vt;
   if (cv::determinant(rot) < 0) return std::nullopt;
   CameraPose pose;
-  pose.rotation_cam_from_plane = cv::Matx33d(rot);
-  pose.translation_cam_from_plane = h3 * lambda;
-  pose.camera_matrix = k;
+  pose.cam_from_plane.rotation = cv::Matx33d(rot);
+  pose.cam_from_plane.translation = h3 * lambda;
+  pose.intrinsics.camera_matrix = k;
   return pose;
 }
 
 namespace {
 
 std::vector<cv::Point2d> undistort(const std::vector<cv::Point2d>& px, const CameraPose* pose) {
-  if (!pose || pose->distortion.empty()) return px;
+  if (!pose || pose->intrinsics.distortion.empty()) return px;
   std::vector<cv::Point2d> out;
-  cv::undistortPoints(px, out, cv::Mat(pose->camera_matrix), pose->distortion, cv::noArray(),
-                      cv::Mat(pose->camera_matrix));
+  cv::undistortPoints(px, out, cv::Mat(pose->intrinsics.camera_matrix), pose->intrinsics.distortion,
+                      cv::noArray(), cv::Mat(pose->intrinsics.camera_matrix));
   return out;
 }
 
@@ -133,17 +133,17 @@ std::optional<cv::Point2d> pixel_from_plane(const PlaneCalibration& cal, const c
     return apply(cal.plane_from_image.inv(), {p.x, p.y});
   }
   const CameraPose& pose = *cal.pose;
-  const cv::Vec3d cam = pose.rotation_cam_from_plane * cv::Vec3d(p.x, p.y, p.z * cal.up_sign) +
-                        pose.translation_cam_from_plane;
+  const cv::Vec3d cam = pose.cam_from_plane.rotation * cv::Vec3d(p.x, p.y, p.z * cal.up_sign) +
+                        pose.cam_from_plane.translation;
   if (cam[2] <= 1e-9) return std::nullopt;
-  if (pose.distortion.empty()) {
-    const cv::Vec3d q = pose.camera_matrix * cam;
+  if (pose.intrinsics.distortion.empty()) {
+    const cv::Vec3d q = pose.intrinsics.camera_matrix * cam;
     return cv::Point2d(q[0] / q[2], q[1] / q[2]);
   }
   std::vector<cv::Point3d> object{cv::Point3d(cam[0], cam[1], cam[2])};
   std::vector<cv::Point2d> image;
-  cv::projectPoints(object, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), cv::Mat(pose.camera_matrix),
-                    pose.distortion, image);
+  cv::projectPoints(object, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0),
+                    cv::Mat(pose.intrinsics.camera_matrix), pose.intrinsics.distortion, image);
   return image[0];
 }
 
@@ -225,8 +225,8 @@ BoardCalibrationReport calibrate_board(const cv::Mat& bgr, const BoardSpec& boar
   std::optional<CameraPose> given;
   if (options.intrinsics) {
     CameraPose pose;
-    pose.camera_matrix = options.intrinsics->camera_matrix;
-    pose.distortion = options.intrinsics->distortion;
+    pose.intrinsics.camera_matrix = options.intrinsics->camera_matrix;
+    pose.intrinsics.distortion = options.intrinsics->distortion;
     given = pose;
   }
   const std::vector<cv::Point2d> undistorted = undistort(image_pts, given ? &*given : nullptr);
@@ -252,12 +252,12 @@ BoardCalibrationReport calibrate_board(const cv::Mat& bgr, const BoardSpec& boar
 
   if (given) {
     cv::Vec3d rvec, tvec;
-    if (cv::solvePnP(object_pts, image_pts, cv::Mat(given->camera_matrix), given->distortion, rvec,
-                     tvec, false, cv::SOLVEPNP_ITERATIVE)) {
+    if (cv::solvePnP(object_pts, image_pts, cv::Mat(given->intrinsics.camera_matrix),
+                     given->intrinsics.distortion, rvec, tvec, false, cv::SOLVEPNP_ITERATIVE)) {
       cv::Matx33d rot;
       cv::Rodrigues(rvec, rot);
-      given->rotation_cam_from_plane = rot;
-      given->translation_cam_from_plane = tvec;
+      given->cam_from_plane.rotation = rot;
+      given->cam_from_plane.translation = tvec;
       given->from_given_intrinsics = true;
       cal.pose = given;
     }
@@ -277,8 +277,8 @@ BoardCalibrationReport calibrate_board(const cv::Mat& bgr, const BoardSpec& boar
     cal.up_sign = det > 0 ? -1 : 1;
   }
   if (cal.pose) {
-    const cv::Matx33d& r = cal.pose->rotation_cam_from_plane;
-    const cv::Vec3d center = -(r.t() * cal.pose->translation_cam_from_plane);
+    const cv::Matx33d& r = cal.pose->cam_from_plane.rotation;
+    const cv::Vec3d center = -(r.t() * cal.pose->cam_from_plane.translation);
     cal.up_sign = center[2] > 0 ? 1 : -1;
     // Optical axis in the plane frame is the third row of R.
     cal.pose->tilt_deg = std::acos(std::min(1.0, std::abs(r(2, 2)))) * 180.0 / CV_PI;

@@ -16,6 +16,8 @@
 // from the camera; `up_sign` in PlaneCalibration says which z sign points towards the camera.
 #pragma once
 
+#include "camruler/core/camera_intrinsics.h"
+#include "camruler/core/rigid3d.h"
 #include "camruler/plane/board_search.h"
 #include "camruler/plane/board_spec.h"
 
@@ -32,18 +34,11 @@ enum class OriginCorner { kTopLeft, kTopRight, kBottomRight, kBottomLeft };
 const char* origin_corner_name(OriginCorner corner);  // "tl", "tr", "br", "bl"
 std::optional<OriginCorner> parse_origin_corner(const std::string& name);
 
-// Camera intrinsics from `camruler calibrate` (OpenCV's K and distortion k1 k2 p1 p2 [k3 ...]).
-struct CameraIntrinsics {
-  cv::Matx33d camera_matrix = cv::Matx33d::eye();
-  std::vector<double> distortion;  // empty: none
-  cv::Size image_size;             // 0x0: unknown (not checked)
-};
-
+// The camera seen from the board: intrinsics (from `camruler calibrate`, core/camera_intrinsics.h)
+// and cam_from_plane (x_cam = R * x_plane + t; t is the plane origin in the camera frame, mm).
 struct CameraPose {
-  cv::Matx33d rotation_cam_from_plane = cv::Matx33d::eye();
-  cv::Vec3d translation_cam_from_plane{0, 0, 0};  // plane origin in the camera frame (mm)
-  cv::Matx33d camera_matrix = cv::Matx33d::eye();
-  std::vector<double> distortion;
+  CameraIntrinsics intrinsics;  // image_size left 0x0
+  Rigid3d cam_from_plane;
   // true: intrinsics were given; false: focal length estimated from the board's homography with
   // the principal point at the image centre and square pixels (approximate).
   bool from_given_intrinsics = false;

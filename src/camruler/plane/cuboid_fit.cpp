@@ -4,8 +4,8 @@ namespace camruler::plane {
 
 solid::PosedCamera posed_camera_of(const PlaneCalibration& cal) {
   const CameraPose& p = *cal.pose;
-  return {p.camera_matrix, p.rotation_cam_from_plane, p.translation_cam_from_plane, p.distortion,
-          cal.up_sign};
+  return {p.intrinsics.camera_matrix, p.cam_from_plane.rotation, p.cam_from_plane.translation,
+          p.intrinsics.distortion, cal.up_sign};
 }
 
 std::vector<cv::Point2f> project_cuboid_hull(const PlaneCalibration& cal, const Cuboid& cuboid) {

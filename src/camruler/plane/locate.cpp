@@ -78,15 +78,15 @@ std::optional<cv::Point2d> plane_point_at_height(const PlaneCalibration& cal,
   if (!cal.pose) return std::nullopt;
   const CameraPose& pose = *cal.pose;
   cv::Point2d px = pixel;
-  if (!pose.distortion.empty()) {
+  if (!pose.intrinsics.distortion.empty()) {
     std::vector<cv::Point2d> in{pixel}, out;
-    cv::undistortPoints(in, out, cv::Mat(pose.camera_matrix), pose.distortion, cv::noArray(),
-                        cv::Mat(pose.camera_matrix));
+    cv::undistortPoints(in, out, cv::Mat(pose.intrinsics.camera_matrix), pose.intrinsics.distortion,
+                        cv::noArray(), cv::Mat(pose.intrinsics.camera_matrix));
     px = out[0];
   }
-  const cv::Matx33d rt = pose.rotation_cam_from_plane.t();
-  const cv::Vec3d ray = rt * (pose.camera_matrix.inv() * cv::Vec3d(px.x, px.y, 1));
-  const cv::Vec3d eye = -(rt * pose.translation_cam_from_plane);
+  const cv::Matx33d rt = pose.cam_from_plane.rotation.t();
+  const cv::Vec3d ray = rt * (pose.intrinsics.camera_matrix.inv() * cv::Vec3d(px.x, px.y, 1));
+  const cv::Vec3d eye = -(rt * pose.cam_from_plane.translation);
   const double z = cal.up_sign * height_mm;
   if (std::abs(ray[2]) < 1e-12) return std::nullopt;
   const double t = (z - eye[2]) / ray[2];
@@ -102,18 +102,18 @@ std::optional<double> height_from_vertical(const PlaneCalibration& cal,
   if (!ground) return std::nullopt;
   cv::Point2d top = top_px;
   const CameraPose& pose = *cal.pose;
-  if (!pose.distortion.empty()) {
+  if (!pose.intrinsics.distortion.empty()) {
     std::vector<cv::Point2d> in{top_px}, out;
-    cv::undistortPoints(in, out, cv::Mat(pose.camera_matrix), pose.distortion, cv::noArray(),
-                        cv::Mat(pose.camera_matrix));
+    cv::undistortPoints(in, out, cv::Mat(pose.intrinsics.camera_matrix), pose.intrinsics.distortion,
+                        cv::noArray(), cv::Mat(pose.intrinsics.camera_matrix));
     top = out[0];
   }
   // Image of (ground, h) is (A + h B) / (a + h b) in homogeneous terms; top (a + h b) = A + h B
   // is linear in h.
-  const cv::Matx33d& k = pose.camera_matrix;
-  const cv::Vec3d base = k * (pose.rotation_cam_from_plane * cv::Vec3d(ground->x, ground->y, 0) +
-                              pose.translation_cam_from_plane);
-  const cv::Vec3d dir = k * (pose.rotation_cam_from_plane * cv::Vec3d(0, 0, double(cal.up_sign)));
+  const cv::Matx33d& k = pose.intrinsics.camera_matrix;
+  const cv::Vec3d base = k * (pose.cam_from_plane.rotation * cv::Vec3d(ground->x, ground->y, 0) +
+                              pose.cam_from_plane.translation);
+  const cv::Vec3d dir = k * (pose.cam_from_plane.rotation * cv::Vec3d(0, 0, double(cal.up_sign)));
   const cv::Point2d lhs(top.x * dir[2] - dir[0], top.y * dir[2] - dir[1]);
   const cv::Point2d rhs(base[0] - top.x * base[2], base[1] - top.y * base[2]);
   const double den = lhs.dot(lhs);

@@ -135,7 +135,9 @@ CameraCalibrationReport calibrate_camera(const std::vector<std::vector<cv::Point
     report.reason = "calibration did not converge";
     return report;
   }
-  report.calibration = {image_size, camera_matrix, distortion, rms};
+  report.calibration.intrinsics = {cv::Matx33d(camera_matrix), distortion.reshape(1, 1),
+                                   image_size};
+  report.calibration.rms_px = rms;
   for (size_t i = 0; i < views.size(); ++i)
     report.view_rms_px.push_back(
         view_rms(object[i], views[i], rvecs[i], tvecs[i], camera_matrix, distortion));
@@ -185,10 +187,10 @@ StereoCalibrationReport calibrate_stereo(const std::vector<std::vector<cv::Point
   }
   StereoCalibration& c = report.calibration;
   c.image_size = image_size;
-  c.left_camera_matrix = report.left.calibration.camera_matrix.clone();
-  c.left_distortion = report.left.calibration.distortion.clone();
-  c.right_camera_matrix = report.right.calibration.camera_matrix.clone();
-  c.right_distortion = report.right.calibration.distortion.clone();
+  c.left_camera_matrix = cv::Mat(report.left.calibration.intrinsics.camera_matrix, true);
+  c.left_distortion = cv::Mat(report.left.calibration.intrinsics.distortion, true).reshape(1, 1);
+  c.right_camera_matrix = cv::Mat(report.right.calibration.intrinsics.camera_matrix, true);
+  c.right_distortion = cv::Mat(report.right.calibration.intrinsics.distortion, true).reshape(1, 1);
   const std::vector<std::vector<cv::Point3f>> object(left_views.size(), board.corners_in_board());
   cv::Mat per_view;
   double rms = 0;

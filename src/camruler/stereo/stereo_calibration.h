@@ -7,6 +7,8 @@
 // size (camruler uses millimetres), so the baseline is |T|.
 #pragma once
 
+#include "camruler/core/camera_intrinsics.h"
+
 #include <opencv2/core.hpp>
 
 #include <cmath>
@@ -15,11 +17,9 @@
 namespace camruler::stereo {
 
 // One calibrated camera (OpenCV calibration sample keys: camera_matrix, distortion_coefficients,
-// image_width, image_height).
+// image_width, image_height, avg_reprojection_error).
 struct CameraCalibration {
-  cv::Size image_size;
-  cv::Mat camera_matrix;  // 3x3 CV_64F
-  cv::Mat distortion;     // 1xN CV_64F, OpenCV order k1 k2 p1 p2 k3 ...
+  CameraIntrinsics intrinsics;
   double rms_px = std::numeric_limits<double>::quiet_NaN();  // reprojection error, NaN unknown
 };
 

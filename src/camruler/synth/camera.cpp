@@ -1,6 +1,8 @@
 // Pinhole camera, look-at placement and the sheet frame of scene.h.
 #include "camruler/synth/scene.h"
 
+#include "camruler/core/look_at.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -9,8 +11,8 @@ namespace camruler::synth {
 
 std::optional<cv::Point2d> PinholeCamera::project(const cv::Point3d& point_in_world) const {
   const cv::Vec3d p =
-      rotation_cam_from_world * cv::Vec3d(point_in_world.x, point_in_world.y, point_in_world.z) +
-      translation_cam_from_world;
+      cam_from_world.rotation * cv::Vec3d(point_in_world.x, point_in_world.y, point_in_world.z) +
+      cam_from_world.translation;
   if (p[2] <= 1e-9) return std::nullopt;
   const double x = p[0] / p[2], y = p[1] / p[2];
   const double k1 = distortion[0], k2 = distortion[1], p1 = distortion[2], p2 = distortion[3],
@@ -23,7 +25,7 @@ std::optional<cv::Point2d> PinholeCamera::project(const cv::Point3d& point_in_wo
 }
 
 cv::Point3d PinholeCamera::center_in_world() const {
-  const cv::Vec3d c = -(rotation_cam_from_world.t() * translation_cam_from_world);
+  const cv::Vec3d c = -(cam_from_world.rotation.t() * cam_from_world.translation);
   return {c[0], c[1], c[2]};
 }
 
@@ -35,30 +37,16 @@ PinholeCamera look_at(const cv::Point3d& eye_in_world, const cv::Point3d& target
   cam.fx = cam.fy = f_px;
   cam.cx = width / 2.0;
   cam.cy = height / 2.0;
-  const cv::Vec3d eye(eye_in_world.x, eye_in_world.y, eye_in_world.z);
-  cv::Vec3d z = cv::Vec3d(target_in_world.x, target_in_world.y, target_in_world.z) - eye;
-  z = cv::normalize(z);
-  // Without roll, world +y points up in the image (camera y, pointing down in the image, is the
-  // opposite of world +y projected onto the image plane), so a straight-down camera sees world x
-  // to the right. When looking along world y, world +z takes that role.
-  cv::Vec3d up(0, 1, 0);
-  if (std::abs(z.dot(up)) > 0.999) up = cv::Vec3d(0, 0, 1);
-  cv::Vec3d y = -(up - z * z.dot(up));
-  y = cv::normalize(y);
-  cv::Vec3d x = y.cross(z);
-  // Roll about the optical axis.
-  const double c = std::cos(roll_rad), s = std::sin(roll_rad);
-  const cv::Vec3d xr = c * x + s * y;
-  const cv::Vec3d yr = -s * x + c * y;
-  cam.rotation_cam_from_world =
-      cv::Matx33d(xr[0], xr[1], xr[2], yr[0], yr[1], yr[2], z[0], z[1], z[2]);
-  cam.translation_cam_from_world = -(cam.rotation_cam_from_world * eye);
+  // Without roll, world +y points up in the image, so a straight-down camera sees world x to
+  // the right; when looking along world y, world +z takes that role.
+  cam.cam_from_world =
+      camruler::look_at(eye_in_world, target_in_world, {0, 1, 0}, {0, 0, 1}, roll_rad);
   return cam;
 }
 
 double camera_tilt_deg(const PinholeCamera& camera) {
   // The optical axis in the world is the third row of cam_from_world.
-  const cv::Matx33d& r = camera.rotation_cam_from_world;
+  const cv::Matx33d& r = camera.cam_from_world.rotation;
   const double down = -r(2, 2);
   return std::acos(std::clamp(down, -1.0, 1.0)) * 180.0 / CV_PI;
 }

@@ -800,7 +800,7 @@ RenderedScene render_scene(const SceneSpec& spec) {
   ctx.spec = &spec;
   const cv::Point3d c = cam.center_in_world();
   ctx.origin = cv::Vec3d(c.x, c.y, c.z);
-  ctx.world_from_cam = cam.rotation_cam_from_world.t();
+  ctx.world_from_cam = cam.cam_from_world.rotation.t();
   ctx.table = prepare_table(spec);
   for (size_t i = 0; i < spec.sheets.size(); ++i) {
     const SheetPlacement& s = spec.sheets[i];

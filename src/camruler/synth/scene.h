@@ -15,6 +15,7 @@
 #pragma once
 
 #include "camruler/core/reference_spec.h"
+#include "camruler/core/rigid3d.h"
 #include "camruler/core/shape_metrics.h"
 
 #include <opencv2/core.hpp>
@@ -34,8 +35,7 @@ struct PinholeCamera {
   int height = 1200;
   double fx = 1400, fy = 1400, cx = 800, cy = 600;
   cv::Vec<double, 5> distortion{0, 0, 0, 0, 0};
-  cv::Matx33d rotation_cam_from_world = cv::Matx33d::eye();
-  cv::Vec3d translation_cam_from_world{0, 0, 500};
+  Rigid3d cam_from_world{cv::Matx33d::eye(), {0, 0, 500}};
 
   cv::Matx33d intrinsics() const { return {fx, 0, cx, 0, fy, cy, 0, 0, 1}; }
   // Projects a world point to distorted pixel coordinates; nullopt if behind the camera.
@@ -192,8 +192,7 @@ struct SceneTruth {
   cv::Matx33d intrinsics;
   cv::Size image_size;
   cv::Vec<double, 5> distortion{0, 0, 0, 0, 0};  // OpenCV order k1 k2 p1 p2 k3
-  cv::Matx33d rotation_cam_from_world = cv::Matx33d::eye();
-  cv::Vec3d translation_cam_from_world{0, 0, 0};
+  Rigid3d cam_from_world;
 };
 
 struct RenderedScene {

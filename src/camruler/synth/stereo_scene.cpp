@@ -20,9 +20,9 @@ cv::Vec3d StereoRigSpec::translation_right_from_left() const {
 PinholeCamera StereoRigSpec::right() const {
   PinholeCamera cam = left;
   const cv::Matx33d r = rotation_right_from_left();
-  cam.rotation_cam_from_world = r * left.rotation_cam_from_world;
-  cam.translation_cam_from_world =
-      r * left.translation_cam_from_world + translation_right_from_left();
+  cam.cam_from_world.rotation = r * left.cam_from_world.rotation;
+  cam.cam_from_world.translation =
+      r * left.cam_from_world.translation + translation_right_from_left();
   cam.fx = left.fx * right_focal_scale;
   cam.fy = left.fy * right_focal_scale;
   if (right_distortion) cam.distortion = *right_distortion;
@@ -39,9 +39,9 @@ StereoRigSpec downward_rig(double height_mm, const cv::Point2d& below_in_world, 
   cam.cx = width / 2.0;
   cam.cy = height / 2.0;
   // Camera x = world x, camera y = world -y, camera z (forward) = world -z.
-  cam.rotation_cam_from_world = cv::Matx33d(1, 0, 0, 0, -1, 0, 0, 0, -1);
+  cam.cam_from_world.rotation = cv::Matx33d(1, 0, 0, 0, -1, 0, 0, 0, -1);
   const cv::Vec3d eye(below_in_world.x - baseline_mm / 2, below_in_world.y, height_mm);
-  cam.translation_cam_from_world = -(cam.rotation_cam_from_world * eye);
+  cam.cam_from_world.translation = -(cam.cam_from_world.rotation * eye);
   rig.baseline_mm = baseline_mm;
   return rig;
 }

@@ -181,8 +181,8 @@ SceneTruth compute_truth(const SceneSpec& spec) {
   truth.intrinsics = cam.intrinsics();
   truth.image_size = cv::Size(cam.width, cam.height);
   truth.distortion = cam.distortion;
-  truth.rotation_cam_from_world = cam.rotation_cam_from_world;
-  truth.translation_cam_from_world = cam.translation_cam_from_world;
+  truth.cam_from_world.rotation = cam.cam_from_world.rotation;
+  truth.cam_from_world.translation = cam.cam_from_world.translation;
   return truth;
 }
 

@@ -1,5 +1,6 @@
 #include "camruler/synth/workplane_scene.h"
 
+#include "camruler/core/look_at.h"
 #include "camruler/solid/cuboid_fit.h"
 
 #include <opencv2/imgproc.hpp>
@@ -16,38 +17,28 @@ cv::Matx33d WorkplaneCamera::intrinsics() const {
 
 std::optional<cv::Point2d> WorkplaneCamera::project(const cv::Point3d& p) const {
   const cv::Vec3d c =
-      rotation_cam_from_board * cv::Vec3d(p.x, p.y, p.z) + translation_cam_from_board;
+      cam_from_board.rotation * cv::Vec3d(p.x, p.y, p.z) + cam_from_board.translation;
   if (c[2] <= 1e-9) return std::nullopt;
   return cv::Point2d(f_px * c[0] / c[2] + (width - 1) * 0.5,
                      f_px * c[1] / c[2] + (height - 1) * 0.5);
 }
 
 cv::Point3d WorkplaneCamera::center_in_board() const {
-  const cv::Vec3d c = -(rotation_cam_from_board.t() * translation_cam_from_board);
+  const cv::Vec3d c = -(cam_from_board.rotation.t() * cam_from_board.translation);
   return {c[0], c[1], c[2]};
 }
 
 double WorkplaneCamera::tilt_deg() const {
-  return std::acos(std::min(1.0, std::abs(rotation_cam_from_board(2, 2)))) * 180.0 / CV_PI;
+  return std::acos(std::min(1.0, std::abs(cam_from_board.rotation(2, 2)))) * 180.0 / CV_PI;
 }
 
 WorkplaneCamera look_at_board(const cv::Point3d& eye, const cv::Point3d& target, double roll_rad,
                               double f_px, int width, int height) {
-  cv::Vec3d z(target.x - eye.x, target.y - eye.y, target.z - eye.z);
-  z /= cv::norm(z);
-  // Image x along the board's x where possible; straight down needs another hint.
-  cv::Vec3d hint(0, -1, 0);
-  cv::Vec3d x = z.cross(cv::Vec3d(0, 0, 1));
-  if (cv::norm(x) < 1e-6) x = hint.cross(z);
-  x /= cv::norm(x);
-  cv::Vec3d y = z.cross(x);
-  const double c = std::cos(roll_rad), s = std::sin(roll_rad);
-  const cv::Vec3d xr = c * x + s * y, yr = -s * x + c * y;
   WorkplaneCamera cam;
   cam.width = width, cam.height = height, cam.f_px = f_px;
-  cam.rotation_cam_from_board =
-      cv::Matx33d(xr[0], xr[1], xr[2], yr[0], yr[1], yr[2], z[0], z[1], z[2]);
-  cam.translation_cam_from_board = -(cam.rotation_cam_from_board * cv::Vec3d(eye.x, eye.y, eye.z));
+  // Image x level (along the board plane), board z up in the image; looking straight down,
+  // board y up instead.
+  cam.cam_from_board = camruler::look_at(eye, target, {0, 0, 1}, {0, 1, 0}, roll_rad);
   return cam;
 }
 
@@ -118,7 +109,7 @@ WorkplaneScene render_workplane(const WorkplaneSceneSpec& spec, bool with_boxes)
   const std::vector<WorkplaneBox> none;
   const std::vector<WorkplaneBox>& boxes = with_boxes ? spec.boxes : none;
   cv::Vec3d light = spec.light_dir_in_board / cv::norm(spec.light_dir_in_board);
-  const cv::Matx33d rt = cam.rotation_cam_from_board.t();
+  const cv::Matx33d rt = cam.cam_from_board.rotation.t();
   const cv::Point3d eye_p = cam.center_in_board();
   const cv::Vec3d eye(eye_p.x, eye_p.y, eye_p.z);
   const double cx = (cam.width - 1) * 0.5, cy = (cam.height - 1) * 0.5;

@@ -14,6 +14,8 @@
 // in OpenCV's grid order with board_squares_x - 1 corners per row, lies at ((i+1)s, (j+1)s, 0).
 #pragma once
 
+#include "camruler/core/rigid3d.h"
+
 #include <opencv2/core.hpp>
 
 #include <array>
@@ -26,8 +28,7 @@ namespace camruler::synth {
 struct WorkplaneCamera {
   int width = 1600, height = 1200;
   double f_px = 1500;  // principal point at the image centre, square pixels, no distortion
-  cv::Matx33d rotation_cam_from_board = cv::Matx33d::eye();
-  cv::Vec3d translation_cam_from_board{0, 0, 500};
+  Rigid3d cam_from_board{cv::Matx33d::eye(), {0, 0, 500}};
 
   cv::Matx33d intrinsics() const;
   std::optional<cv::Point2d> project(const cv::Point3d& point_in_board) const;
