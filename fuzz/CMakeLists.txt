@@ -39,3 +39,30 @@ camruler_fuzzer(yolo_graph SOURCES ${src}/detect/yolo_graph.cpp
   LIBS onnx_proto protobuf::libprotobuf opencv_core)
 camruler_fuzzer(tracker_config SOURCES ${src}/track/tracker_config.cpp LIBS opencv_core yaml-cpp)
 camruler_fuzzer(reference_spec SOURCES ${src}/core/reference_spec.cpp ${src}/core/units.cpp)
+
+# The server's request handling (fuzz_server.cpp): the HTTP layer's sources, its own copy of the
+# embedded web app, and the image loader as above; the measurement itself is stood in for.
+pkg_check_modules(FUZZ_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+find_package(Threads REQUIRED)
+set(server_src ${src}/server)
+file(GLOB fuzz_web_files ${server_src}/web/*)
+list(SORT fuzz_web_files)
+set(fuzz_web_assets ${CMAKE_CURRENT_BINARY_DIR}/web_assets_data.cpp)
+add_custom_command(
+  OUTPUT ${fuzz_web_assets}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${fuzz_web_assets} "-DFILES=${fuzz_web_files}"
+          -P ${server_src}/embed_web_assets.cmake
+  DEPENDS ${fuzz_web_files} ${server_src}/embed_web_assets.cmake VERBATIM)
+camruler_fuzzer(server
+  SOURCES ${server_src}/web_server.cpp ${server_src}/http_edge.cpp ${server_src}/request_head.cpp
+          ${server_src}/host_policy.cpp ${server_src}/log_escape.cpp
+          ${server_src}/upload_checks.cpp ${server_src}/request_gate.cpp
+          ${server_src}/web_assets.cpp ${fuzz_web_assets}
+          ${src}/core/reference_spec.cpp ${src}/core/units.cpp
+          ${src}/io/image_loader.cpp ${src}/io/image_admission.cpp ${src}/io/image_format.cpp
+          ${src}/io/jpeg_decoder.cpp ${src}/io/exif_orientation.cpp
+          ${src}/media/image_decoding.cpp ${src}/media/opencv_media_loader.cpp
+          ${src}/media/plugin/opencv_media_plugin.cpp
+  LIBS PkgConfig::FUZZ_HTTPLIB Threads::Threads opencv_imgcodecs opencv_videoio opencv_core
+       PkgConfig::FUZZ_CODECS ${CMAKE_DL_LIBS})
+target_compile_definitions(fuzz_server PRIVATE CAMRULER_VERSION="${PROJECT_VERSION}")

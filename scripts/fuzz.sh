@@ -12,7 +12,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-60}
 shift || true
 all=(image_loader mot_reader stereo_calibration plane_calibration yolo_graph tracker_config
-     reference_spec)
+     reference_spec server)
 [ $# -gt 0 ] && harnesses=("$@") || harnesses=("${all[@]}")
 cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCAMRULER_FUZZ=ON -DCAMRULER_BUILD_TESTS=OFF -DCAMRULER_BUILD_BENCHMARKS=OFF >/dev/null
@@ -22,11 +22,15 @@ for h in "${harnesses[@]}"; do
   corpus=tests/fuzz/$h work=build-fuzz/corpus/$h crashes=build-fuzz/crashes/$h/
   mkdir -p "$corpus" "$work" "$crashes"
   max_len=4096
-  case $h in image_loader | yolo_graph) max_len=65536 ;; esac
+  case $h in image_loader | yolo_graph) max_len=65536 ;; server) max_len=16384 ;; esac
+  # A harness's dictionary (fuzz/<harness>.dict: the tokens of its format) where it has one.
+  dict=()
+  [ -f fuzz/"$h".dict ] && dict=(-dict=fuzz/"$h".dict)
   echo "== $h: ${seconds} s" >&2
   # shellcheck disable=SC2086 # the extra flags are meant to split
   if ! build-fuzz/fuzz/fuzz_"$h" -max_total_time="$seconds" -max_len="$max_len" -timeout=10 \
-      -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$crashes" ${CAMRULER_FUZZ_ARGS:-} \
+      -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$crashes" "${dict[@]}" \
+      ${CAMRULER_FUZZ_ARGS:-} \
       "$work" "$corpus" \
       2>build-fuzz/fuzz-"$h".log; then
     echo "$h: FAILED, see build-fuzz/fuzz-$h.log and $crashes" >&2

@@ -42,15 +42,6 @@ void address_of(const sockaddr_storage& addr, std::string& ip, int& port) {
   ip = text;
 }
 
-// The head as cpp-httplib is to read it: rebuilt from what was parsed, so that both read the
-// same request, and without Expect (the edge has answered it already).
-std::string rebuild_head(const RequestHead& head) {
-  std::string out = head.method + " " + head.target + " " + head.version + "\r\n";
-  for (const auto& [name, value] : head.headers)
-    if (name != "expect") out += name + ": " + value + "\r\n";
-  return out + "\r\n";
-}
-
 std::string request_line_for_log(const std::string& bytes) {
   const auto end = bytes.find("\r\n");
   return escape_for_log(std::string_view(bytes).substr(0, std::min<std::size_t>(end, 200)));
@@ -254,7 +245,7 @@ bool HttpEdge::Impl::on_head_complete(Connection& c, std::size_t head_end, Clock
     refuse(c, {417, "expectation_failed", "Only Expect: 100-continue is understood."}, now);
     return true;
   }
-  std::string rebuilt = rebuild_head(head);
+  std::string rebuilt = rebuild_request_head(head);
   // The whole request is reserved at once, so that uploads received side by side can never
   // fill memory between them and wait for each other.
   const std::size_t reserve = rebuilt.size() + std::size_t(head.content_length);

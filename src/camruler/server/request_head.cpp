@@ -171,4 +171,33 @@ std::optional<EdgeRefusal> admit_request(const RequestHead& head, const HostPoli
   return std::nullopt;
 }
 
+std::string rebuild_request_head(const RequestHead& head) {
+  std::string out = head.method + " " + head.target + " " + head.version + "\r\n";
+  for (const auto& [name, value] : head.headers)
+    if (name != "expect") out += name + ": " + value + "\r\n";
+  return out + "\r\n";
+}
+
+std::variant<std::string, EdgeRefusal> admit_received_request(std::string_view bytes,
+                                                              const HeadLimits& limits,
+                                                              const HostPolicy& policy) {
+  const EdgeRefusal incomplete{408, "request_timeout", "The request did not arrive in time."};
+  const auto head_end = find_head_end(bytes);
+  if (auto refusal = check_partial_head(bytes.substr(0, head_end.value_or(bytes.size())), limits))
+    return *refusal;
+  if (!head_end) return incomplete;
+  auto parsed = parse_request_head(bytes.substr(0, *head_end), limits);
+  if (auto* refusal = std::get_if<EdgeRefusal>(&parsed)) return *refusal;
+  const RequestHead& head = std::get<RequestHead>(parsed);
+  if (auto refusal = admit_request(head, policy)) return *refusal;
+  const auto expect = head.header("expect");
+  if (expect && ascii_lower(*expect) != "100-continue")
+    return EdgeRefusal{417, "expectation_failed", "Only Expect: 100-continue is understood."};
+  const std::string_view body = bytes.substr(*head_end);
+  if (body.size() < head.content_length) return incomplete;
+  std::string admitted = rebuild_request_head(head);
+  admitted.append(body.substr(0, std::size_t(head.content_length)));
+  return admitted;
+}
+
 }  // namespace camruler::server

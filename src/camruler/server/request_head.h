@@ -62,4 +62,15 @@ std::variant<RequestHead, EdgeRefusal> parse_request_head(std::string_view head,
 // gigabytes), and more than one range (a response built of thousands of parts).
 std::optional<EdgeRefusal> admit_request(const RequestHead& head, const HostPolicy& policy);
 
+// The head as cpp-httplib is to read it: rebuilt from what was parsed, so that both read the same
+// request, and without Expect (the edge answers that itself). Ends with the empty line.
+std::string rebuild_request_head(const RequestHead& head);
+
+// A request already whole in memory (head and body) judged as the edge judges one arriving: the
+// bytes a worker is handed (head rebuilt, body cut to its Content-Length) or the edge's refusal
+// (a body shorter than announced is the edge's timeout, 408). For the fuzz harness and tests.
+std::variant<std::string, EdgeRefusal> admit_received_request(std::string_view bytes,
+                                                              const HeadLimits& limits,
+                                                              const HostPolicy& policy);
+
 }  // namespace camruler::server

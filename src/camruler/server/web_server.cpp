@@ -119,11 +119,13 @@ class InlineTaskQueue final : public httplib::TaskQueue {
   void shutdown() override {}
 };
 
-// One received request as cpp-httplib's stream: read from memory, written to the socket.
+// One received request as cpp-httplib's stream: read from memory, written to the socket (or,
+// with `written`, appended to that string).
 class ReceivedStream final : public httplib::Stream {
  public:
-  ReceivedStream(const ReceivedRequest& request, std::chrono::milliseconds write_timeout)
-      : request_(request), write_timeout_(write_timeout) {}
+  ReceivedStream(const ReceivedRequest& request, std::chrono::milliseconds write_timeout,
+                 std::string* written = nullptr)
+      : request_(request), write_timeout_(write_timeout), written_(written) {}
   bool is_readable() const override { return read_ < request_.bytes.size(); }
   bool is_writable() const override { return true; }
   ssize_t read(char* ptr, size_t size) override {
@@ -133,6 +135,10 @@ class ReceivedStream final : public httplib::Stream {
     return ssize_t(size);
   }
   ssize_t write(const char* ptr, size_t size) override {
+    if (written_) {
+      written_->append(ptr, size);
+      return ssize_t(size);
+    }
     return write_all(request_.fd, ptr, size, write_timeout_) ? ssize_t(size) : -1;
   }
   void get_remote_ip_and_port(std::string& ip, int& port) const override {
@@ -148,6 +154,7 @@ class ReceivedStream final : public httplib::Stream {
  private:
   const ReceivedRequest& request_;
   std::chrono::milliseconds write_timeout_;
+  std::string* written_;
   std::size_t read_ = 0;
 };
 
@@ -159,6 +166,14 @@ class EdgeServer final : public httplib::Server {
     ReceivedStream stream(request, write_timeout);
     bool closed = false;
     process_request(stream, /*close_connection=*/true, closed, nullptr);
+  }
+
+  std::string answer_in_memory(const ReceivedRequest& request) {
+    std::string response;
+    ReceivedStream stream(request, std::chrono::milliseconds(0), &response);
+    bool closed = false;
+    process_request(stream, /*close_connection=*/true, closed, nullptr);
+    return response;
   }
 
  private:
@@ -441,6 +456,11 @@ void WebServer::run() {
   d.running = false;
   // Answers what was handed to a worker, drops connections still arriving.
   d.edge->stop();
+}
+
+std::string WebServer::answer_in_memory(std::string request) {
+  return impl_->http.answer_in_memory(
+      {-1, std::move(request), "127.0.0.1", 40000, "127.0.0.1", impl_->options.port});
 }
 
 void WebServer::stop() {

@@ -82,6 +82,10 @@ class WebServer {
   void run();
   // From any thread (not from a signal handler: use a thread that waits for the signal).
   void stop();
+  // Answers one complete request, as a worker does once the edge has admitted it (http_edge.h),
+  // and returns the whole response; no socket and no bind() needed. For the fuzz harness and
+  // tests, which drive the routes and upload parsing in process.
+  std::string answer_in_memory(std::string request);
 
  private:
   struct Impl;
