@@ -2,10 +2,10 @@
 // compensation on 640x480 frames, and the assignment solver. Targets (issue 4): update <= 1 ms
 // per frame for 50 objects, compensation <= 5 ms per 640x480 frame. Each benchmark also reports
 // the MOTA of what it ran, so that speed is never bought with accuracy.
+#include "camruler/eval/track_sequence_run.h"
 #include "camruler/synth/track_sequence.h"
 #include "camruler/track/camera_motion.h"
 #include "camruler/track/linear_assignment.h"
-#include "camruler/track/sequence_evaluation.h"
 
 #include <benchmark/benchmark.h>
 
@@ -31,7 +31,7 @@ const Workload& fifty_objects() {
     options.frames = 200;
     w.sequence = synth::make_track_sequence(options, 50);
     w.simulated = synth::sequence_detections(w.sequence, synth::DetectionNoise::noisy(), 1);
-    for (const auto& f : w.simulated) w.detections.push_back(track::to_detections(f));
+    for (const auto& f : w.simulated) w.detections.push_back(eval::to_detections(f));
     return w;
   }();
   return w;
@@ -52,7 +52,7 @@ void tracker_update(benchmark::State& state, track::TrackerConfig config) {
   }
   state.counters["detections_per_frame"] = double(boxes) / double(state.iterations());
   state.counters["MOTA"] =
-      track::run_on_sequence(w.sequence, w.simulated, config, false).report.mota;
+      eval::run_on_sequence(w.sequence, w.simulated, config, false).report.mota;
 }
 
 void BM_ByteTrackUpdate50Objects(benchmark::State& state) {

@@ -3,18 +3,19 @@
 #include "command.h"
 #include "exit_codes.h"
 
+#include "camruler/detect/class_gate.h"
+#include "camruler/detect/detection_drawing.h"
 #include "camruler/detect/yolo_detector.h"
+#include "camruler/io/detection_json.h"
 #include "camruler/io/image_loader.h"
 #include "camruler/media/image_encoding.h"
 
 #include <nlohmann/json.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <sstream>
 
 namespace camruler::app {
 namespace {
@@ -35,34 +36,6 @@ struct DetectArgs {
   bool timings = false;
 };
 
-double round1(double v) {
-  return std::round(v * 10) / 10;
-}
-
-nlohmann::json detection_json(const detect::Detection& d) {
-  const cv::Rect2d& b = d.box_in_image;
-  return {{"class", d.class_name},
-          {"class_id", d.class_id},
-          {"score", std::round(d.score * 1000) / 1000},
-          {"xyxy", {round1(b.x), round1(b.y), round1(b.x + b.width), round1(b.y + b.height)}}};
-}
-
-cv::Mat annotated(const cv::Mat& bgr, const std::vector<detect::Detection>& found) {
-  cv::Mat out = bgr.clone();
-  const int thickness = std::max(1, int(std::lround(std::max(out.cols, out.rows) / 400.0)));
-  for (const auto& d : found) {
-    const cv::Scalar color((d.class_id * 67) % 256, (d.class_id * 151 + 80) % 256,
-                           (d.class_id * 37 + 160) % 256);
-    cv::rectangle(out, cv::Rect(d.box_in_image), color, thickness);
-    std::ostringstream label;
-    label << d.class_name << " " << std::fixed << std::setprecision(2) << d.score;
-    cv::putText(out, label.str(),
-                cv::Point(int(d.box_in_image.x), std::max(12, int(d.box_in_image.y) - 4)),
-                cv::FONT_HERSHEY_SIMPLEX, 0.5 * thickness, color, thickness);
-  }
-  return out;
-}
-
 int run_detect(const DetectArgs& a) {
   detect::YoloOptions options;
   options.model_path = a.model;
@@ -73,16 +46,14 @@ int run_detect(const DetectArgs& a) {
   options.max_detections = a.max_det;
   options.threads = a.threads;
   options.max_batch = a.batch;
-  for (const std::string& gate : a.class_conf) {
-    const auto eq = gate.rfind('=');
-    try {
-      if (eq == std::string::npos || eq == 0) throw std::invalid_argument(gate);
-      options.class_conf[gate.substr(0, eq)] = std::stof(gate.substr(eq + 1));
-    } catch (const std::exception&) {
+  for (const std::string& text : a.class_conf) {
+    const auto gate = detect::parse_class_gate(text);
+    if (!gate) {
       std::cerr << "camruler detect: --class-conf takes NAME=VALUE (e.g. A4_Sheet=0.6), not '"
-                << gate << "'.\n";
+                << text << "'.\n";
       return kExitUsage;
     }
+    options.class_conf[gate->first] = gate->second;
   }
   std::string error;
   auto detector = detect::YoloDetector::create(options, &error);
@@ -111,10 +82,7 @@ int run_detect(const DetectArgs& a) {
   const bool json_stdout = a.json == "-";
   auto report_image = [&](const std::string& path, const cv::Mat& bgr,
                           const std::vector<detect::Detection>& found) -> int {
-    nlohmann::json entry = {{"image", path},
-                            {"image_size_wh", {bgr.cols, bgr.rows}},
-                            {"detections", nlohmann::json::array()}};
-    for (const auto& d : found) entry["detections"].push_back(detection_json(d));
+    nlohmann::json entry = io::detected_image_to_json(path, bgr.size(), found);
     if (!json_stdout) {
       std::cout << path << ": " << found.size() << " detection" << (found.size() == 1 ? "" : "s")
                 << "\n";
@@ -129,7 +97,7 @@ int run_detect(const DetectArgs& a) {
     if (!a.annotate.empty()) {
       const auto out = std::filesystem::path(a.annotate) /
                        (std::filesystem::path(path).stem().string() + ".detect.jpg");
-      if (!media::write_image(out.string(), annotated(bgr, found))) {
+      if (!media::write_image(out.string(), detect::draw_detections(bgr, found))) {
         std::cerr << "camruler detect: cannot write '" << out.string() << "'.\n";
         return kExitOutput;
       }

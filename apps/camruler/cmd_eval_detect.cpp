@@ -8,7 +8,10 @@
 #include "camruler/core/reference_spec.h"
 #include "camruler/detect/detection_metrics.h"
 #include "camruler/detect/yolo_detector.h"
+#include "camruler/eval/sheet_label_check.h"
+#include "camruler/io/detection_json.h"
 #include "camruler/io/image_loader.h"
+#include "camruler/io/yolo_dataset.h"
 
 #include <nlohmann/json.hpp>
 
@@ -39,64 +42,6 @@ struct EvalDetectArgs {
   std::vector<std::string> sheet_classes = {"A4_Sheet", "a4", "a4_sheet", "sheet", "paper"};
   double aspect_tolerance = 0.15;
 };
-
-struct LabelLine {
-  int line = 0;
-  int class_id = 0;
-  cv::Rect2d box;  // image pixels
-};
-
-// YOLO label file: one "class cx cy w h" per line, normalized; polygon lines (segment labels)
-// count as their bounding box. A missing file means an image without objects.
-bool read_labels(const fs::path& path, cv::Size image, std::vector<LabelLine>* out,
-                 std::string* error) {
-  out->clear();
-  std::ifstream in(path);
-  if (!in) return true;
-  std::string text;
-  int line_no = 0;
-  while (std::getline(in, text)) {
-    ++line_no;
-    std::istringstream s(text);
-    std::vector<double> v;
-    double x;
-    while (s >> x) v.push_back(x);
-    if (v.empty()) continue;
-    if (v.size() < 5 || (v.size() > 5 && v.size() % 2 == 0) || v[0] < 0 ||
-        v[0] != std::floor(v[0])) {
-      *error = path.string() + ":" + std::to_string(line_no) +
-               ": expected 'class cx cy w h' (normalized) or a polygon";
-      return false;
-    }
-    double cx = v[1], cy = v[2], w = v[3], h = v[4];
-    if (v.size() > 5) {  // polygon x1 y1 x2 y2 ...
-      double x0 = 1, y0 = 1, x1 = 0, y1 = 0;
-      for (std::size_t i = 1; i + 1 < v.size(); i += 2) {
-        x0 = std::min(x0, v[i]), x1 = std::max(x1, v[i]);
-        y0 = std::min(y0, v[i + 1]), y1 = std::max(y1, v[i + 1]);
-      }
-      cx = (x0 + x1) / 2, cy = (y0 + y1) / 2, w = x1 - x0, h = y1 - y0;
-    }
-    out->push_back({line_no, int(v[0]),
-                    cv::Rect2d((cx - w / 2) * image.width, (cy - h / 2) * image.height,
-                               w * image.width, h * image.height)});
-  }
-  return true;
-}
-
-std::vector<fs::path> list_images(const fs::path& dir) {
-  static const std::set<std::string> kExt = {".jpg", ".jpeg", ".png", ".bmp",
-                                             ".tif", ".tiff", ".webp"};
-  std::vector<fs::path> out;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    std::string ext = e.path().extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return std::tolower(c); });
-    if (e.is_regular_file() && kExt.count(ext)) out.push_back(e.path());
-  }
-  std::sort(out.begin(), out.end());
-  return out;
-}
 
 int run_eval_detect(const EvalDetectArgs& a) {
   const char* me = "camruler eval detect: ";
@@ -131,7 +76,7 @@ int run_eval_detect(const EvalDetectArgs& a) {
     }
     names = detector->class_names();
   }
-  const auto images = list_images(a.images);
+  const auto images = io::list_dataset_images(a.images);
   if (images.empty()) {
     std::cerr << me << "no images (.jpg, .png, ...) in '" << a.images << "'.\n";
     return kExitInput;
@@ -148,8 +93,8 @@ int run_eval_detect(const EvalDetectArgs& a) {
   if (a.check_only) sheet_ids.insert(0);
 
   detect::DetectionEvaluator evaluator;
-  nlohmann::json flagged = nlohmann::json::array();
-  int failed = 0, sheet_labels = 0;
+  eval::SheetLabelCheck sheet_check(sheet_ids, spec->aspect(), a.aspect_tolerance);
+  int failed = 0;
   for (const fs::path& image_path : images) {
     auto loaded = io::load_image(image_path.string());
     if (auto* e = std::get_if<io::LoadError>(&loaded)) {
@@ -159,30 +104,27 @@ int run_eval_detect(const EvalDetectArgs& a) {
     }
     const cv::Mat& bgr = std::get<cv::Mat>(loaded);
     const fs::path label_path = fs::path(a.labels) / (image_path.stem().string() + ".txt");
-    std::vector<LabelLine> labels;
-    if (!read_labels(label_path, bgr.size(), &labels, &error)) {
-      std::cerr << me << error << "\n";
+    auto labels = io::read_yolo_labels(label_path, bgr.size());
+    if (auto* problem = std::get_if<std::string>(&labels)) {
+      std::cerr << me << *problem << "\n";
       ++failed;
       continue;
     }
     std::vector<detect::LabeledBox> truth;
-    for (const LabelLine& l : labels) {
-      truth.push_back({l.box, l.class_id});
-      if (!sheet_ids.count(l.class_id) || l.box.width <= 0 || l.box.height <= 0) continue;
-      ++sheet_labels;
-      const double ratio =
-          std::max(l.box.width, l.box.height) / std::min(l.box.width, l.box.height);
-      const double deviation = std::abs(ratio / spec->aspect() - 1);
-      if (deviation > a.aspect_tolerance) {
-        flagged.push_back({{"label", label_path.string()},
-                           {"line", l.line},
-                           {"aspect", ratio},
-                           {"deviation", deviation}});
-      }
+    for (const io::YoloLabel& l : std::get<std::vector<io::YoloLabel>>(labels)) {
+      truth.push_back({l.box_in_image, l.class_id});
+      sheet_check.add(label_path.string(), l.line, l.class_id, l.box_in_image);
     }
     if (detector) evaluator.add(detector->detect(bgr), truth);
   }
 
+  nlohmann::json flagged = nlohmann::json::array();
+  for (const eval::FlaggedSheetLabel& f : sheet_check.flagged())
+    flagged.push_back({{"label", f.label_file},
+                       {"line", f.line},
+                       {"aspect", f.aspect},
+                       {"deviation", f.deviation}});
+  const int sheet_labels = sheet_check.sheet_labels();
   nlohmann::json report = {{"images", images.size() - std::size_t(failed)},
                            {"sheet_labels", sheet_labels},
                            {"sheet_aspect", spec->aspect()},
@@ -203,26 +145,9 @@ int run_eval_detect(const EvalDetectArgs& a) {
                 << std::setw(8) << f1 << std::setw(8) << m50 << std::setw(10) << m << "\n";
     };
     row("all", m.labels, m.precision, m.recall, m.f1, m.map50, m.map50_95);
-    nlohmann::json classes = nlohmann::json::array();
-    for (const auto& c : m.per_class) {
+    for (const auto& c : m.per_class)
       row(name(c.class_id), c.labels, c.precision, c.recall, c.f1, c.ap50, c.ap50_95);
-      classes.push_back({{"class", name(c.class_id)},
-                         {"labels", c.labels},
-                         {"predictions", c.predictions},
-                         {"precision", c.precision},
-                         {"recall", c.recall},
-                         {"f1", c.f1},
-                         {"map50", c.ap50},
-                         {"map50_95", c.ap50_95}});
-    }
-    report["metrics"] = {{"precision", m.precision},
-                         {"recall", m.recall},
-                         {"f1", m.f1},
-                         {"map50", m.map50},
-                         {"map50_95", m.map50_95},
-                         {"labels", m.labels},
-                         {"best_confidence", m.best_confidence},
-                         {"per_class", classes}};
+    report["metrics"] = io::detection_metrics_to_json(m, names);
     report["model"] = a.model;
     report["input"] = detector->input_size();
   }

@@ -5,11 +5,14 @@
 #include "command.h"
 #include "exit_codes.h"
 
+#include "camruler/eval/mot_tally.h"
+#include "camruler/eval/track_benchmark_checks.h"
+#include "camruler/eval/track_sequence_run.h"
 #include "camruler/io/mot_io.h"
+#include "camruler/io/mot_tracks.h"
 #include "camruler/media/video_writer.h"
 #include "camruler/synth/track_sequence.h"
 #include "camruler/track/mot_metrics.h"
-#include "camruler/track/sequence_evaluation.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -30,16 +33,6 @@ struct EvalTrackArgs {
   bool write_video = false;
 };
 
-std::vector<track::MotBox> to_boxes(const std::vector<io::MotRecord>& records, bool drop_ignored) {
-  std::vector<track::MotBox> boxes;
-  for (const io::MotRecord& r : records) {
-    // MOT16/17 ground truth: column 7 is the "consider" flag; 0 marks boxes to ignore.
-    if (drop_ignored && r.score == 0) continue;
-    boxes.push_back({r.frame, r.id, r.box_in_image});
-  }
-  return boxes;
-}
-
 void print_report(const std::string& label, const track::MotReport& r) {
   std::printf(
       "%-26s MOTA %6.3f  IDF1 %6.3f  HOTA %5.3f  IDSW %4d  Frag %4d  MT %3d  PT %3d  ML %3d"
@@ -47,33 +40,6 @@ void print_report(const std::string& label, const track::MotReport& r) {
       label.c_str(), r.mota, r.idf1, r.hota, r.id_switches, r.fragmentations, r.mostly_tracked,
       r.partially_tracked, r.mostly_lost, r.false_positives, r.false_negatives, r.precision,
       r.recall, r.motp);
-}
-
-std::vector<io::MotRecord> to_records(const std::vector<track::MotBox>& boxes, double score) {
-  std::vector<io::MotRecord> out;
-  for (const track::MotBox& b : boxes) {
-    io::MotRecord r;
-    r.frame = b.frame;
-    r.id = b.id;
-    r.box_in_image = b.box_in_image;
-    r.score = score;
-    out.push_back(r);
-  }
-  return out;
-}
-
-std::vector<io::MotRecord> detection_records(
-    const std::vector<std::vector<synth::SimulatedDetection>>& dets) {
-  std::vector<io::MotRecord> out;
-  for (size_t f = 0; f < dets.size(); ++f)
-    for (const synth::SimulatedDetection& d : dets[f]) {
-      io::MotRecord r;
-      r.frame = int(f) + 1;
-      r.box_in_image = d.box_in_image;
-      r.score = d.score;
-      out.push_back(r);
-    }
-  return out;
 }
 
 int run_files(const EvalTrackArgs& a) {
@@ -89,8 +55,8 @@ int run_files(const EvalTrackArgs& a) {
   }
   track::MotOptions options;
   options.iou_threshold = a.iou;
-  const track::MotReport r = track::evaluate_mot(to_boxes(std::get<0>(gt), true),
-                                                 to_boxes(std::get<0>(pred), false), options);
+  const track::MotReport r = track::evaluate_mot(io::mot_boxes(std::get<0>(gt), true),
+                                                 io::mot_boxes(std::get<0>(pred), false), options);
   std::printf("frames %d  ground-truth boxes %d (%d ids)  predicted boxes %d (%d ids)\n", r.frames,
               r.ground_truth_boxes, r.ground_truth_ids, r.predicted_boxes, r.predicted_ids);
   print_report("result", r);
@@ -99,46 +65,6 @@ int run_files(const EvalTrackArgs& a) {
       "LocA %.3f\n",
       r.idp, r.idr, r.idtp, r.idfp, r.idfn, r.true_positives, r.deta, r.assa, r.loca);
   return kExitOk;
-}
-
-// Sums the counts of several sequences and recomputes the ratios.
-void accumulate(track::MotReport& total, const track::MotReport& r) {
-  total.frames += r.frames;
-  total.ground_truth_boxes += r.ground_truth_boxes;
-  total.predicted_boxes += r.predicted_boxes;
-  total.ground_truth_ids += r.ground_truth_ids;
-  total.predicted_ids += r.predicted_ids;
-  total.true_positives += r.true_positives;
-  total.false_positives += r.false_positives;
-  total.false_negatives += r.false_negatives;
-  total.id_switches += r.id_switches;
-  total.fragmentations += r.fragmentations;
-  total.mostly_tracked += r.mostly_tracked;
-  total.partially_tracked += r.partially_tracked;
-  total.mostly_lost += r.mostly_lost;
-  total.idtp += r.idtp;
-  total.idfp += r.idfp;
-  total.idfn += r.idfn;
-  total.motp += r.motp * r.true_positives;  // weighted; normalised in finish()
-  total.hota += r.hota;                     // HOTA: mean over sequences
-  total.deta += r.deta;
-  total.assa += r.assa;
-  total.loca += r.loca;
-}
-
-void finish(track::MotReport& t, int sequences) {
-  t.hota /= sequences;
-  t.deta /= sequences;
-  t.assa /= sequences;
-  t.loca /= sequences;
-  const double gt = std::max(1, t.ground_truth_boxes), pr = std::max(1, t.predicted_boxes);
-  t.mota = 1.0 - (t.false_negatives + t.false_positives + t.id_switches) / gt;
-  t.motp = t.true_positives > 0 ? t.motp / t.true_positives : 0;
-  t.precision = t.true_positives / pr;
-  t.recall = t.true_positives / gt;
-  t.idf1 = 2.0 * t.idtp / (gt + pr);
-  t.idp = t.idtp / pr;
-  t.idr = t.idtp / gt;
 }
 
 int run_synthetic(const EvalTrackArgs& a) {
@@ -155,7 +81,7 @@ int run_synthetic(const EvalTrackArgs& a) {
   const synth::DetectionNoise noises[2] = {synth::DetectionNoise::exact(),
                                            synth::DetectionNoise::noisy()};
   const char* noise_names[2] = {"exact", "noisy"};
-  track::MotReport totals[2][2];  // [noise][tracker]
+  eval::MotTally totals[2][2];  // [noise][tracker]
   double update_ms[2][2] = {}, render_ms = 0;
   std::printf(
       "Generated sequences: %d x %d frames, 640x480, seed %llu (crossing objects, "
@@ -168,8 +94,8 @@ int run_synthetic(const EvalTrackArgs& a) {
     const synth::TrackSequence seq = synth::make_track_sequence(options, seed);
     const std::string prefix = a.write_dir + "/seq" + std::to_string(s + 1) + "_";
     if (!a.write_dir.empty()) {
-      if (auto e =
-              io::write_mot_file(prefix + "gt.txt", to_records(track::sequence_truth(seq), 1))) {
+      if (auto e = io::write_mot_file(prefix + "gt.txt",
+                                      io::mot_records(eval::sequence_truth(seq), 1))) {
         std::cerr << "camruler: " << *e << "\n";
         return kExitOutput;
       }
@@ -190,15 +116,15 @@ int run_synthetic(const EvalTrackArgs& a) {
       const auto dets = synth::sequence_detections(seq, noises[n], seed + 77);
       if (!a.write_dir.empty()) {
         if (auto e = io::write_mot_file(prefix + "det_" + noise_names[n] + ".txt",
-                                        detection_records(dets))) {
+                                        io::detection_records(dets))) {
           std::cerr << "camruler: " << *e << "\n";
           return kExitOutput;
         }
       }
       for (int t = 0; t < 2; ++t) {
         const bool frames = configs[t].tracker_type == track::TrackerType::kBotSort;
-        const track::SequenceRun run = track::run_on_sequence(seq, dets, configs[t], frames);
-        accumulate(totals[n][t], run.report);
+        const eval::SequenceRun run = eval::run_on_sequence(seq, dets, configs[t], frames);
+        totals[n][t].add(run.report);
         update_ms[n][t] += run.update_ms_per_frame / a.sequences;
         if (frames) render_ms += run.render_ms_per_frame / (2 * a.sequences);
         std::printf("  seq %d %-5s %-9s MOTA %6.3f  IDF1 %6.3f  HOTA %5.3f  IDSW %3d\n", s + 1,
@@ -208,12 +134,13 @@ int run_synthetic(const EvalTrackArgs& a) {
     }
   }
   std::printf("\nAll sequences:\n");
+  eval::TrackBenchmarkReports overall;
   for (int n = 0; n < 2; ++n)
     for (int t = 0; t < 2; ++t) {
-      finish(totals[n][t], a.sequences);
+      overall[n][t] = totals[n][t].total();
       print_report(std::string(track::tracker_type_name(configs[t].tracker_type)) + " / " +
                        noise_names[n] + " detections",
-                   totals[n][t]);
+                   overall[n][t]);
     }
   std::printf(
       "\nmean tracker update (ms/frame, incl. camera-motion compensation for botsort): "
@@ -221,25 +148,12 @@ int run_synthetic(const EvalTrackArgs& a) {
       "%.3f\n",
       update_ms[0][0], update_ms[1][0], update_ms[0][1], update_ms[1][1], render_ms);
   std::printf("\nDone-when checks:\n");
-  bool all = true;
-  auto check = [&](const std::string& what, bool ok) {
-    std::printf("  [%s] %s\n", ok ? "pass" : "FAIL", what.c_str());
-    all = all && ok;
-  };
-  char line[200];
-  for (int n = 0; n < 2; ++n) {
-    const int byte_sw = totals[n][0].id_switches, bot_sw = totals[n][1].id_switches;
-    std::snprintf(line, sizeof line, "%s: botsort ID switches %d <= half of bytetrack's %d",
-                  noise_names[n], bot_sw, byte_sw);
-    check(line, 2 * bot_sw <= byte_sw);
-    for (int t = 0; t < 2; ++t) {
-      const double need = n == 0 ? 0.9 : 0.75;
-      std::snprintf(line, sizeof line, "%s: %s MOTA %.3f >= %.2f", noise_names[n],
-                    track::tracker_type_name(configs[t].tracker_type), totals[n][t].mota, need);
-      check(line, totals[n][t].mota >= need);
-    }
+  bool all_pass = true;
+  for (const eval::BenchmarkCheck& c : eval::track_benchmark_checks(overall)) {
+    std::printf("  [%s] %s\n", c.pass ? "pass" : "FAIL", c.what.c_str());
+    all_pass = all_pass && c.pass;
   }
-  return all ? kExitOk : kExitPartial;
+  return all_pass ? kExitOk : kExitPartial;
 }
 
 RunFn setup_eval_track(CLI::App& sub) {

@@ -6,19 +6,19 @@
 
 #include "camruler/detect/yolo_detector.h"
 #include "camruler/io/mot_io.h"
+#include "camruler/io/mot_tracks.h"
+#include "camruler/io/tracker_file.h"
 #include "camruler/media/opencv_media_loader.h"
 #include "camruler/media/video_capture.h"
 #include "camruler/media/video_writer.h"
+#include "camruler/track/track_drawing.h"
 #include "camruler/track/tracker.h"
+#include "camruler/track/tracking_session.h"
 
-#include <opencv2/imgproc.hpp>
-
-#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <sstream>
 
 namespace camruler::app {
 namespace {
@@ -34,45 +34,6 @@ struct TrackArgs {
   float conf = 0.1f;  // detector threshold: low enough to feed ByteTrack's second association
   int imgsz = 0;
 };
-
-// Tracker parameters from a built-in name or an Ultralytics-style YAML file.
-std::optional<track::TrackerConfig> load_tracker(const std::string& spec, int* exit_code) {
-  if (auto builtin = track::builtin_tracker_config(spec)) return builtin;
-  std::ifstream file(spec, std::ios::binary);
-  if (!file) {
-    std::cerr << "camruler: --tracker must be bytetrack, botsort or a tracker YAML file; '" << spec
-              << "' is neither.\n";
-    *exit_code = std::filesystem::exists(spec) ? kExitInput : kExitUsage;
-    return std::nullopt;
-  }
-  std::ostringstream text;
-  text << file.rdbuf();
-  const track::TrackerConfigParse parse = track::parse_tracker_config(text.str());
-  for (const std::string& w : parse.warnings)
-    std::cerr << "camruler: " << spec << ": " << w << "\n";
-  if (!parse.config) {
-    std::cerr << "camruler: " << spec << ": " << parse.error << "\n";
-    *exit_code = kExitInput;
-    return std::nullopt;
-  }
-  return parse.config;
-}
-
-cv::Scalar id_color(int id) {
-  return cv::Scalar((id * 67 + 40) % 256, (id * 151 + 80) % 256, (id * 37 + 160) % 256);
-}
-
-void draw_tracks(cv::Mat& frame, const std::vector<track::TrackedObject>& objects) {
-  for (const track::TrackedObject& o : objects) {
-    const cv::Scalar color = id_color(o.track_id);
-    cv::rectangle(frame, cv::Rect(o.box_in_image), color, 2);
-    const std::string label =
-        "#" + std::to_string(o.track_id) + (o.class_name.empty() ? "" : " " + o.class_name);
-    cv::putText(frame, label,
-                cv::Point(int(o.box_in_image.x), std::max(12, int(o.box_in_image.y) - 4)),
-                cv::FONT_HERSHEY_SIMPLEX, 0.5, color, 1, cv::LINE_AA);
-  }
-}
 
 int run_track(const TrackArgs& a) {
   std::string video = a.video.empty() ? a.video_positional : a.video;
@@ -93,9 +54,13 @@ int run_track(const TrackArgs& a) {
     std::cerr << "camruler: --annotated needs the video (VIDEO or --video).\n";
     return kExitUsage;
   }
-  int code = kExitOk;
-  std::optional<track::TrackerConfig> config = load_tracker(a.tracker, &code);
-  if (!config) return code;
+  io::TrackerFileLoad tracker_file = io::load_tracker_file(a.tracker);
+  for (const std::string& w : tracker_file.warnings) std::cerr << "camruler: " << w << "\n";
+  if (!tracker_file.config) {
+    std::cerr << "camruler: " << tracker_file.error << "\n";
+    return tracker_file.not_a_file ? kExitUsage : kExitInput;
+  }
+  std::optional<track::TrackerConfig> config = tracker_file.config;
 
   // Inputs.
   std::map<int, std::vector<detect::Detection>> supplied;
@@ -106,14 +71,8 @@ int run_track(const TrackArgs& a) {
       std::cerr << "camruler: " << e->message << "\n";
       return kExitInput;
     }
-    for (const io::MotRecord& r : std::get<0>(read)) {
-      detect::Detection d;
-      d.box_in_image = r.box_in_image;
-      d.score = float(r.score);
-      d.class_name = "object";
-      supplied[r.frame].push_back(d);
-      last_supplied_frame = std::max(last_supplied_frame, r.frame);
-    }
+    supplied = io::detections_by_frame(std::get<0>(read));
+    if (!supplied.empty()) last_supplied_frame = std::max(0, supplied.rbegin()->first);
   }
   media::VideoCapture capture;
   if (!video.empty()) {
@@ -165,9 +124,7 @@ int run_track(const TrackArgs& a) {
   std::ostream& out = a.output == "-" ? std::cout : out_file;
   media::VideoWriter writer;
 
-  std::unique_ptr<track::MultiObjectTracker> tracker = track::make_tracker(*config);
-  double update_s = 0;
-  int frames = 0, max_id = 0;
+  track::TrackingSession session(*config);
   for (int frame_no = 1;; ++frame_no) {
     cv::Mat frame;
     if (capture.isOpened()) {
@@ -181,21 +138,8 @@ int run_track(const TrackArgs& a) {
     } else if (auto it = supplied.find(frame_no); it != supplied.end()) {
       dets = it->second;
     }
-    const auto t0 = std::chrono::steady_clock::now();
-    const std::vector<track::TrackedObject> objects = tracker->update(dets, frame);
-    update_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    ++frames;
-    std::vector<io::MotRecord> records;
-    for (const track::TrackedObject& o : objects) {
-      io::MotRecord r;
-      r.frame = frame_no;
-      r.id = o.track_id;
-      r.box_in_image = o.box_in_image;
-      r.score = o.score;
-      records.push_back(r);
-      max_id = std::max(max_id, o.track_id);
-    }
-    out << io::format_mot(records);
+    const std::vector<track::TrackedObject> objects = session.update(dets, frame);
+    out << io::format_mot(io::tracked_records(frame_no, objects));
     if (!a.annotated.empty()) {
       if (!writer.isOpened()) {
         const std::string ext = std::filesystem::path(a.annotated).extension().string();
@@ -208,10 +152,11 @@ int run_track(const TrackArgs& a) {
         }
       }
       cv::Mat drawn = frame.clone();
-      draw_tracks(drawn, objects);
+      track::draw_tracks(drawn, objects);
       writer.write(drawn);
     }
   }
+  const int frames = session.frames();
   if (capture.isOpened() && last_supplied_frame > frames) {
     std::cerr << "camruler: warning: " << a.detections << " has detections up to frame "
               << last_supplied_frame << " but the video has " << frames << " frames.\n";
@@ -222,8 +167,8 @@ int run_track(const TrackArgs& a) {
     return kExitOutput;
   }
   std::cerr << "camruler: " << track::tracker_type_name(config->tracker_type) << ": " << frames
-            << " frames, highest track ID " << max_id << ", "
-            << (frames > 0 ? 1000 * update_s / frames : 0.0) << " ms/frame tracker update\n";
+            << " frames, highest track ID " << session.highest_track_id() << ", "
+            << session.mean_update_ms() << " ms/frame tracker update\n";
   return kExitOk;
 }
 

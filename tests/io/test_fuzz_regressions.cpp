@@ -6,6 +6,8 @@
 #include "camruler/io/plane_calibration_io.h"
 #include "camruler/io/stereo_calibration_io.h"
 
+#include "../fuzz/fuzz_inputs.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -45,7 +47,7 @@ TEST(FuzzRegressions, StereoCalibrationWithALyingMatrixIsAnError) {
   const std::string path = written(
       "stereo.yml", std::string("%YAML:1.0\n---\nM1: ") + kCameraMatrix + "D1: " + kLyingMatrix +
                         "M2: " + kCameraMatrix + "D2: " + kLyingMatrix);
-  EXPECT_TRUE(std::holds_alternative<std::string>(read_stereo_calibration(path)));
+  EXPECT_TRUE(!read_stereo_calibration(path).has_value());
 }
 
 TEST(FuzzRegressions, PlaneCalibrationWithALyingMatrixIsAnError) {
@@ -53,7 +55,7 @@ TEST(FuzzRegressions, PlaneCalibrationWithALyingMatrixIsAnError) {
       written("plane.yml", std::string("%YAML:1.0\n---\nformat: camruler-plane-1\n"
                                        "plane_from_image: ") +
                                kLyingMatrix);
-  EXPECT_TRUE(std::holds_alternative<std::string>(read_plane_calibration(path)));
+  EXPECT_TRUE(!read_plane_calibration(path).has_value());
   const std::string intrinsics =
       written("intrinsics.yml", std::string("%YAML:1.0\n---\ncamera_matrix: ") + kCameraMatrix +
                                     "distortion_coefficients: " + kLyingMatrix);
@@ -67,10 +69,10 @@ TEST(FuzzRegressions, StrayYamlDirectivesAndMarkersAreAnErrorNotAHang) {
   const std::string path = written("directive.yml", "%YAML:1.0\n---%YAML:1.0\n----\n");
   const std::string marker =
       written("marker.yml", "%YAML:1.0matrix: !!opencv-matrix\n   rows: 3\n----[[[[\nf");
-  EXPECT_TRUE(std::holds_alternative<std::string>(read_plane_calibration(path)));
-  EXPECT_TRUE(std::holds_alternative<std::string>(read_stereo_calibration(path)));
-  EXPECT_TRUE(std::holds_alternative<std::string>(read_camera_intrinsics(path)));
-  EXPECT_TRUE(std::holds_alternative<std::string>(read_plane_calibration(marker)));
+  EXPECT_TRUE(!read_plane_calibration(path).has_value());
+  EXPECT_TRUE(!read_stereo_calibration(path).has_value());
+  EXPECT_TRUE(!read_camera_intrinsics(path).has_value());
+  EXPECT_TRUE(!read_plane_calibration(marker).has_value());
 }
 
 TEST(FuzzRegressions, ControlBytesInACalibrationFileAreAnErrorNotACrash) {
@@ -78,7 +80,7 @@ TEST(FuzzRegressions, ControlBytesInACalibrationFileAreAnErrorNotACrash) {
   const std::string path =
       written("nul.xml", std::string("<?xml version=\"1.0\"?>\n<opencv_storage>\n<M1 type_id=") +
                              std::string(2, '\0') + "\"opencv-matrix\"></M1>\n</opencv_storage>\n");
-  EXPECT_TRUE(std::holds_alternative<std::string>(read_stereo_calibration(path)));
+  EXPECT_TRUE(!read_stereo_calibration(path).has_value());
 }
 
 TEST(FuzzRegressions, HugeMotCoordinatesSurviveARoundTrip) {
@@ -94,20 +96,8 @@ TEST(FuzzRegressions, HugeMotCoordinatesSurviveARoundTrip) {
 
 // Every input the fuzzers kept (tests/fuzz/<harness>/) and every one that crashed before a fix
 // (tests/fuzz/regressions/<harness>/) goes through its reader again: no crash, no exception.
-std::vector<std::filesystem::path> fuzz_inputs(const std::string& harness) {
-  std::vector<std::filesystem::path> files;
-  for (const std::string& dir : {"tests/fuzz/" + harness, "tests/fuzz/regressions/" + harness}) {
-    const std::filesystem::path path = std::filesystem::path(CAMRULER_SOURCE_DIR) / dir;
-    if (!std::filesystem::is_directory(path)) continue;
-    for (const auto& entry : std::filesystem::directory_iterator(path)) files.push_back(entry);
-  }
-  return files;
-}
-
-std::string contents(const std::filesystem::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
-}
+using camruler::fuzz_replay::file_contents;
+using camruler::fuzz_replay::fuzz_inputs;
 
 TEST(FuzzRegressions, CalibrationInputsReadWithoutCrashing) {
   auto inputs = fuzz_inputs("stereo_calibration");
@@ -116,7 +106,7 @@ TEST(FuzzRegressions, CalibrationInputsReadWithoutCrashing) {
   ASSERT_FALSE(inputs.empty());
   for (const auto& input : inputs) {
     SCOPED_TRACE(input.string());
-    const std::string text = contents(input);
+    const std::string text = file_contents(input);
     const std::string path = written(text.starts_with("<") ? "input.xml" : "input.yml", text);
     (void)read_stereo_calibration(path);
     (void)read_camera_calibration(path);
@@ -126,12 +116,13 @@ TEST(FuzzRegressions, CalibrationInputsReadWithoutCrashing) {
 }
 
 TEST(FuzzRegressions, MotAndImageInputsReadWithoutCrashing) {
-  for (const auto& input : fuzz_inputs("mot_reader")) (void)parse_mot_text(contents(input), "x");
+  for (const auto& input : fuzz_inputs("mot_reader"))
+    (void)parse_mot_text(file_contents(input), "x");
   LoadOptions small;
   small.max_megapixels = 4;
   small.max_megapixels_other_formats = 2;
   for (const auto& input : fuzz_inputs("image_loader")) {
-    const std::string bytes = contents(input);
+    const std::string bytes = file_contents(input);
     (void)decode_image(std::vector<uint8_t>(bytes.begin(), bytes.end()), "x", small);
   }
 }

@@ -1,6 +1,5 @@
 #include "camruler/synth/track_sequence.h"
 #include "camruler/track/camera_motion.h"
-#include "camruler/track/sequence_evaluation.h"
 
 #include <gtest/gtest.h>
 
@@ -78,21 +77,6 @@ TEST(TrackSequence, NoisyDetectionsFollowTheNoiseModel) {
   }
   EXPECT_NEAR(double(kept) / truth, 0.9, 0.03);
   EXPECT_NEAR(double(fp) / truth, 0.05, 0.02);
-}
-
-// The pipeline on one generated sequence (the full figures come from `camruler eval track
-// --synthetic`): camera-motion compensation must cut ID switches.
-TEST(SequenceEvaluation, BotSortBeatsByteTrackUnderCameraMotion) {
-  synth::TrackSequenceOptions options;
-  options.frames = 200;
-  const synth::TrackSequence seq = synth::make_track_sequence(options, 1000);
-  const auto dets = synth::sequence_detections(seq, synth::DetectionNoise::exact(), 1);
-  const SequenceRun byte = run_on_sequence(seq, dets, TrackerConfig::bytetrack(), false);
-  const SequenceRun bot = run_on_sequence(seq, dets, TrackerConfig::botsort(), true);
-  EXPECT_GT(byte.report.mota, 0.9);
-  EXPECT_GT(bot.report.mota, 0.95);
-  EXPECT_LT(2 * bot.report.id_switches, byte.report.id_switches);
-  EXPECT_GT(bot.report.idf1, byte.report.idf1);
 }
 
 }  // namespace

@@ -1,11 +1,11 @@
-#include "camruler/track/sequence_evaluation.h"
+#include "camruler/eval/track_sequence_run.h"
 
 #include <chrono>
 
-namespace camruler::track {
+namespace camruler::eval {
 
-std::vector<MotBox> sequence_truth(const synth::TrackSequence& sequence) {
-  std::vector<MotBox> truth;
+std::vector<track::MotBox> sequence_truth(const synth::TrackSequence& sequence) {
+  std::vector<track::MotBox> truth;
   for (int f = 0; f < sequence.frame_count(); ++f)
     for (const synth::TruthBox& t : sequence.frames[size_t(f)].objects)
       truth.push_back({f + 1, t.id, t.box_in_image});
@@ -28,11 +28,11 @@ std::vector<detect::Detection> to_detections(const std::vector<synth::SimulatedD
 
 SequenceRun run_on_sequence(const synth::TrackSequence& sequence,
                             const std::vector<std::vector<synth::SimulatedDetection>>& detections,
-                            const TrackerConfig& config, bool render_frames,
-                            const MotOptions& options) {
+                            const track::TrackerConfig& config, bool render_frames,
+                            const track::MotOptions& options) {
   using Clock = std::chrono::steady_clock;
   SequenceRun run;
-  std::unique_ptr<MultiObjectTracker> tracker = make_tracker(config);
+  std::unique_ptr<track::MultiObjectTracker> tracker = track::make_tracker(config);
   double update_s = 0, render_s = 0;
   const int n = std::min(sequence.frame_count(), int(detections.size()));
   for (int f = 0; f < n; ++f) {
@@ -44,17 +44,17 @@ SequenceRun run_on_sequence(const synth::TrackSequence& sequence,
     }
     const std::vector<detect::Detection> dets = to_detections(detections[size_t(f)]);
     const auto t0 = Clock::now();
-    const std::vector<TrackedObject> objects = tracker->update(dets, frame);
+    const std::vector<track::TrackedObject> objects = tracker->update(dets, frame);
     update_s += std::chrono::duration<double>(Clock::now() - t0).count();
-    for (const TrackedObject& o : objects)
+    for (const track::TrackedObject& o : objects)
       run.predictions.push_back({f + 1, o.track_id, o.box_in_image});
   }
   if (n > 0) {
     run.update_ms_per_frame = 1000 * update_s / n;
     run.render_ms_per_frame = 1000 * render_s / n;
   }
-  run.report = evaluate_mot(sequence_truth(sequence), run.predictions, options);
+  run.report = track::evaluate_mot(sequence_truth(sequence), run.predictions, options);
   return run;
 }
 
-}  // namespace camruler::track
+}  // namespace camruler::eval
