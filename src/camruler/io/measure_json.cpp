@@ -143,4 +143,15 @@ nlohmann::json measure_report_to_json(const measure::MeasureReport& report, Leng
   return j;
 }
 
+nlohmann::json measure_unreadable_json(const std::string& image_name, const std::string& message) {
+  return {{"schema", kMeasureSchema},
+          {"image", {{"name", image_name}}},
+          {"error", {{"code", "unreadable_input"}, {"message", message}}}};
+}
+
+nlohmann::json measure_batch_json(const nlohmann::json& results) {
+  if (results.size() == 1) return results[0];
+  return {{"schema", kMeasureSchema}, {"results", results}};
+}
+
 }  // namespace camruler::io

@@ -16,4 +16,10 @@ inline constexpr const char* kMeasureSchema = "camruler.measure/1";
 nlohmann::json measure_report_to_json(const measure::MeasureReport& report, LengthUnit unit,
                                       const std::string& image_name);
 
+// A photo that could not be read: its name and the error ("unreadable_input" with the sentence).
+nlohmann::json measure_unreadable_json(const std::string& image_name, const std::string& message);
+
+// What --json writes: the one result itself, or {"schema", "results": [...]} for several.
+nlohmann::json measure_batch_json(const nlohmann::json& results);
+
 }  // namespace camruler::io

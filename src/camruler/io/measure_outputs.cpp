@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 
 namespace camruler::io {
@@ -27,6 +28,14 @@ std::string csv_quote(const std::string& s) {
 }
 
 }  // namespace
+
+std::string output_path_for_image(const std::string& path, const std::string& image_name,
+                                  size_t image_count) {
+  if (path.empty() || image_count == 1) return path;
+  const std::filesystem::path p(path);
+  const std::string stem = std::filesystem::path(image_name).stem().string();
+  return (p.parent_path() / (p.stem().string() + "_" + stem + p.extension().string())).string();
+}
 
 std::string measure_csv_header() {
   return "image,id,label,length,width,extent_x,extent_y,diagonal,area,max_feret,uncertainty,"

@@ -7,9 +7,14 @@
 
 #include <opencv2/core.hpp>
 
+#include <cstddef>
 #include <string>
 
 namespace camruler::io {
+
+// With several photos, FILE.ext becomes FILE_<photo's stem>.ext; with one (or no path) it stays.
+std::string output_path_for_image(const std::string& path, const std::string& image_name,
+                                  size_t image_count);
 
 std::string measure_csv_header();
 // One row per object; `image_name` first so several images can share a file.
