@@ -7,6 +7,9 @@
 #include "../solid/oblique_camera.h"
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
 
 namespace camruler::measure {
 namespace {
@@ -78,6 +81,30 @@ TEST(MeasureSolid, AFlatCardIsLeftToTheFootprint) {
   const auto corners = solid::cuboid_corners({{100, 150}, 0.3, 85.6, 54, 0});
   EXPECT_FALSE(measure_solid(v.bgr, contour_of(v, {corners.begin(), corners.begin() + 4}),
                              v.sheet_from_image, v.camera, {}));
+}
+
+// A printed box: its colours split it across the middle, not at the top face's edge. The split's
+// edge must not pull the box off its silhouette, nor make it look worse than a flat shape.
+TEST(MeasureSolid, APrintedBoxIsNotMisledByItsColourSplit) {
+  View v = oblique_view(35);
+  const solid::Cuboid truth{{105, 145}, 0.5, 80, 45, 12};
+  const auto corners = solid::cuboid_corners(truth);
+  const std::vector<cv::Point2d> contour = contour_of(v, {corners.begin(), corners.end()});
+  std::vector<cv::Point> polygon;
+  for (const auto& p : contour) polygon.emplace_back(int(std::lround(p.x)), int(std::lround(p.y)));
+  cv::fillPoly(v.bgr, std::vector<std::vector<cv::Point>>{polygon}, cv::Scalar(40, 60, 200));
+  const cv::Rect box = cv::boundingRect(polygon);
+  cv::Mat lower = v.bgr(cv::Rect(box.x, box.y + box.height / 2, box.width, box.height / 2));
+  cv::Mat painted = cv::Mat(lower.size(), lower.type(), cv::Scalar(200, 120, 30));
+  cv::Mat inside = cv::Mat::zeros(v.bgr.size(), CV_8U);
+  cv::fillPoly(inside, std::vector<std::vector<cv::Point>>{polygon}, cv::Scalar(255));
+  painted.copyTo(lower, inside(cv::Rect(box.x, box.y + box.height / 2, box.width, box.height / 2)));
+  const auto s = measure_solid(v.bgr, contour, v.sheet_from_image, v.camera, {});
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->shape, SolidShape::kBox);
+  EXPECT_NEAR(s->length_mm, 80, 0.5);
+  EXPECT_NEAR(s->width_mm, 45, 0.5);
+  EXPECT_NEAR(s->height_mm, 12, 0.5);
 }
 
 TEST(MeasureSolid, HeightUpperBoundIsAtLeastTheHeight) {

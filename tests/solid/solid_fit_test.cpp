@@ -74,7 +74,8 @@ TEST(CylinderFit, NoStartNoFit) {
   const auto silhouette =
       silhouette_of(camera, rim_points(StandingCylinder{{90, 160}, 33, 110}, 90));
   EXPECT_FALSE(fit_standing_cylinder(camera, silhouette, {}, {}).cylinder);
-  EXPECT_FALSE(fit_standing_cylinder(camera, {}, {{{90, 160}, 30, 100}}, {}).cylinder);
+  EXPECT_FALSE(fit_standing_cylinder(camera, std::vector<cv::Point2f>{}, {{{90, 160}, 30, 100}}, {})
+                   .cylinder);
 }
 
 }  // namespace

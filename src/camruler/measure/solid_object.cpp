@@ -1,5 +1,7 @@
 #include "camruler/measure/solid_object.h"
 
+#include "camruler/core/enum_names.h"
+
 #include "camruler/solid/convex_silhouette.h"
 #include "camruler/solid/cuboid_fit.h"
 #include "camruler/solid/cylinder_fit.h"
@@ -26,6 +28,12 @@ const char* solid_shape_name(SolidShape shape) {
       return "other";
   }
   return "other";
+}
+
+std::optional<SolidShape> parse_solid_shape(std::string_view name) {
+  constexpr SolidShape kAll[] = {SolidShape::kBox, SolidShape::kStandingCylinder,
+                                 SolidShape::kLyingCylinder, SolidShape::kOther};
+  return parse_by_name(name, kAll, solid_shape_name);
 }
 
 namespace {
@@ -126,17 +134,37 @@ struct Candidate {
   double rms_px = 1e300;
 };
 
-Candidate box_candidate(const std::vector<cv::Point2f>& silhouette,
+// The silhouette fit, plain then capped; `upper_edge` may be empty.
+std::optional<solid::CuboidFitReport> fit_box(const solid::ObservedSilhouette& silhouette,
+                                              const std::vector<cv::Point2d>& upper_edge,
+                                              const std::vector<solid::Cuboid>& starts,
+                                              const solid::PosedCamera& camera, double cap_px) {
+  solid::CuboidFitOptions options;
+  auto fit = solid::fit_cuboid(camera, silhouette, upper_edge, starts, options);
+  if (!fit.cuboid) return std::nullopt;
+  options.cap_px = cap_px;
+  auto refined = solid::fit_cuboid(camera, silhouette, upper_edge, {*fit.cuboid}, options);
+  if (refined.cuboid) fit = refined;
+  return fit;
+}
+
+Candidate box_candidate(const solid::ObservedSilhouette& silhouette,
                         const std::vector<cv::Point2d>& upper_edge,
                         const std::vector<solid::Cuboid>& starts, const solid::PosedCamera& camera,
                         double cap_px) {
   Candidate c;
-  solid::CuboidFitOptions options;
-  auto fit = solid::fit_cuboid(camera, silhouette, upper_edge, starts, options);
-  if (!fit.cuboid) return c;
-  options.cap_px = cap_px;
-  auto refined = solid::fit_cuboid(camera, silhouette, upper_edge, {*fit.cuboid}, options);
-  if (refined.cuboid) fit = refined;
+  auto found = fit_box(silhouette, {}, starts, camera, cap_px);
+  if (!found) return c;
+  // The top face's edge (from the colour split, which a printed or evenly lit box fools) is
+  // kept only where it leaves the silhouette's match about as good: then it pins the height
+  // better than the outline; else it is a wrong split.
+  if (!upper_edge.empty()) {
+    const auto with_edge = fit_box(silhouette, upper_edge, {*found->cuboid}, camera, cap_px);
+    if (with_edge && with_edge->silhouette_rms_px <=
+                         std::max(1.25 * found->silhouette_rms_px, found->silhouette_rms_px + 0.3))
+      found = with_edge;
+  }
+  const solid::CuboidFitReport& fit = *found;
   const solid::Cuboid& b = *fit.cuboid;
   SolidMeasurement& s = c.solid;
   s.shape = SolidShape::kBox;
@@ -150,7 +178,7 @@ Candidate box_candidate(const std::vector<cv::Point2f>& silhouette,
   s.wireframe_in_image = {projected_loop(camera, bottom), projected_loop(camera, top)};
   for (size_t k = 0; k < 4; ++k)
     s.wireframe_in_image.push_back(projected_loop(camera, {bottom[k], top[k]}));
-  c.rms_px = s.rms_px = fit.rms_px;
+  c.rms_px = s.rms_px = fit.silhouette_rms_px;
   return c;
 }
 
@@ -177,7 +205,7 @@ std::vector<std::vector<cv::Point2d>> rim_wireframe(const solid::PosedCamera& ca
   return {projected_loop(camera, {rims.begin(), half}), projected_loop(camera, {half, rims.end()})};
 }
 
-Candidate standing_candidate(const std::vector<cv::Point2f>& silhouette,
+Candidate standing_candidate(const solid::ObservedSilhouette& silhouette,
                              const std::vector<solid::StandingCylinder>& starts,
                              const solid::PosedCamera& camera, double cap_px) {
   Candidate c;
@@ -196,7 +224,7 @@ Candidate standing_candidate(const std::vector<cv::Point2f>& silhouette,
   return c;
 }
 
-Candidate lying_candidate(const std::vector<cv::Point2f>& silhouette,
+Candidate lying_candidate(const solid::ObservedSilhouette& silhouette,
                           const std::vector<solid::LyingCylinder>& starts,
                           const solid::PosedCamera& camera, double cap_px) {
   Candidate c;
@@ -222,9 +250,8 @@ Candidate lying_candidate(const std::vector<cv::Point2f>& silhouette,
 // How well the best flat (rounded) rectangle or ellipse on the plane explains the silhouette:
 // what a solid must beat, since a box or a can seen from straight above also looks like one,
 // with any height.
-double flat_rms_px(const std::vector<cv::Point2f>& silhouette, const solid::PosedCamera& camera,
+double flat_rms_px(const solid::ObservedSilhouette& silhouette, const solid::PosedCamera& camera,
                    const std::vector<solid::Cuboid>& boxes, double cap_px) {
-  const std::vector<cv::Point2f> sampled = solid::evenly_sampled(silhouette, 160);
   const auto fit =
       [&](const std::function<std::vector<cv::Point3d>(const std::vector<double>&)>& points,
           const std::vector<std::vector<double>>& starts, std::vector<double> steps, size_t slots) {
@@ -233,7 +260,8 @@ double flat_rms_px(const std::vector<cv::Point2f>& silhouette, const solid::Pose
             std::vector<cv::Point2f> hull;
             if (!solid::projected_hull(camera, points(x), hull)) return false;
             r.clear();
-            solid::append_silhouette_residuals(hull, sampled, silhouette, slots, {cap}, r);
+            solid::append_silhouette_residuals(hull, silhouette.sampled, silhouette.distance, slots,
+                                               {cap}, r);
             return true;
           };
         };
@@ -316,12 +344,12 @@ std::optional<double> height_upper_bound(const std::vector<cv::Point2d>& contour
   return 0.5 * (lo + hi);
 }
 
-std::optional<SolidMeasurement> measure_solid(const cv::Mat& bgr,
-                                              const std::vector<cv::Point2d>& contour,
-                                              const PlaneHomography& sheet_from_image,
-                                              const solid::PosedCamera& camera,
-                                              const SolidFitOptions& options) {
-  if (contour.size() < 8) return std::nullopt;
+SolidCandidates fit_solid_candidates(const cv::Mat& bgr, const std::vector<cv::Point2d>& contour,
+                                     const PlaneHomography& sheet_from_image,
+                                     const solid::PosedCamera& camera,
+                                     const SolidFitOptions& options) {
+  SolidCandidates out;
+  if (contour.size() < 8) return out;
   std::vector<solid::Cuboid> boxes;
   std::vector<solid::StandingCylinder> standing;
   std::vector<solid::LyingCylinder> lying;
@@ -336,47 +364,78 @@ std::optional<SolidMeasurement> measure_solid(const cv::Mat& bgr,
     standing.push_back({centre, 0.25 * (length + width), h});
     lying.push_back({centre, yaw, 0.5 * width, length});
   }
-  if (boxes.empty()) return std::nullopt;
-  // A few hundred outline points follow a silhouette to a fraction of a pixel; every fit tests
-  // each model vertex against the whole outline, so more would only cost time.
-  const std::vector<cv::Point2f> silhouette = solid::evenly_sampled(as_float(contour), 600);
+  if (boxes.empty()) return out;
+  // Prepared once for every fit: the outline's distance field and its sampled points.
+  const solid::ObservedSilhouette silhouette = solid::observe_silhouette(
+      camera, as_float(contour), solid::CylinderFitOptions{}.max_silhouette_points);
   const double diagonal = diagonal_px(contour);
   const double cap = std::max(3.0, options.cap_share * diagonal);
+  out.max_rms_px = std::max(options.min_rms_px, options.max_rms_share * diagonal);
+  out.view_deg = view_angle_deg(contour, sheet_from_image, camera);
+  const std::vector<solid::Cuboid> flat_starts(boxes.begin(), boxes.begin() + 1);
+  out.flat_rms_px = flat_rms_px(silhouette, camera, flat_starts, cap);
   const auto up = up_in_image(camera, sheet_from_image(centroid_of(contour)));
   const solid::FaceSegmentation faces =
       up ? faces_of(bgr, contour, *up) : solid::FaceSegmentation{};
   // The top face's edge to the sides pins a box's height where the silhouette alone cannot.
   const std::vector<cv::Point2d> upper_edge =
       faces.has_visible_side ? faces.upper_edge : std::vector<cv::Point2d>{};
-  Candidate best = box_candidate(silhouette, upper_edge, boxes, camera, cap);
+  const auto kept = [](Candidate c) {
+    return c.rms_px < 1e300 ? std::optional<SolidMeasurement>(c.solid) : std::nullopt;
+  };
+  out.box = kept(box_candidate(silhouette, upper_edge, boxes, camera, cap));
+  out.standing = kept(standing_candidate(silhouette, standing, camera, cap));
+  out.lying = kept(lying_candidate(silhouette, lying, camera, cap));
+  return out;
+}
+
+std::optional<SolidMeasurement> choose_solid(const SolidCandidates& candidates,
+                                             const std::vector<cv::Point2d>& contour,
+                                             const PlaneHomography& sheet_from_image,
+                                             const solid::PosedCamera& camera,
+                                             const SolidFitOptions& options) {
+  const SolidMeasurement* best = candidates.box ? &*candidates.box : nullptr;
   // A cylinder is preferred unless the box matches clearly better: a box can mimic a cylinder's
   // outline with its corners, never the other way round.
-  for (const Candidate& c : {standing_candidate(silhouette, standing, camera, cap),
-                             lying_candidate(silhouette, lying, camera, cap)}) {
-    const double bar = best.solid.shape == SolidShape::kBox ? 1.1 * best.rms_px : best.rms_px;
-    if (c.rms_px < bar) best = c;
+  for (const auto* c : {&candidates.standing, &candidates.lying}) {
+    if (!*c) continue;
+    const double bar = !best                             ? 1e300
+                       : best->shape == SolidShape::kBox ? 1.1 * best->rms_px
+                                                         : best->rms_px;
+    if ((*c)->rms_px < bar) best = &**c;
   }
-  const double max_rms = std::max(options.min_rms_px, options.max_rms_share * diagonal);
-  const bool solid_fits = best.rms_px <= max_rms && best.solid.height_mm >= options.min_height_mm;
+  if (!best) return std::nullopt;
+  const double max_rms = candidates.max_rms_px;
+  const bool solid_fits = best->rms_px <= max_rms && best->height_mm >= options.min_height_mm;
   // A solid must explain the silhouette clearly better than a flat rectangle or ellipse does:
   // a flat ellipse looks like a can, a lying cylinder like a flat rounded rectangle (a card, a
   // phone) at any angle, and seen from straight above a box of any height looks like a flat
   // rectangle (there the bar is higher, and a lying cylinder is not told from a card at all).
-  const bool from_above = view_angle_deg(contour, sheet_from_image, camera) < options.oblique_deg;
-  const std::vector<solid::Cuboid> flat_starts(boxes.begin(), boxes.begin() + 1);
-  const double flat_rms = flat_rms_px(silhouette, camera, flat_starts, cap);
-  const bool is_lying = best.solid.shape == SolidShape::kLyingCylinder;
+  const bool from_above = candidates.view_deg < options.oblique_deg;
+  const bool is_lying = best->shape == SolidShape::kLyingCylinder;
   const double ratio = from_above ? options.flat_rms_ratio
                        : is_lying ? options.lying_flat_rms_ratio
                                   : options.oblique_flat_rms_ratio;
-  if (solid_fits && best.rms_px <= ratio * flat_rms && !(from_above && is_lying)) return best.solid;
-  if (best.rms_px <= max_rms || flat_rms <= max_rms) return std::nullopt;  // explained as flat
+  if (solid_fits && best->rms_px <= ratio * candidates.flat_rms_px && !(from_above && is_lying))
+    return *best;
+  if (best->rms_px <= max_rms || candidates.flat_rms_px <= max_rms)
+    return std::nullopt;  // explained as flat
   SolidMeasurement other;
   other.shape = SolidShape::kOther;
-  other.rms_px = best.rms_px;
+  other.rms_px = best->rms_px;
   other.height_upper_bound = true;
   other.height_mm = height_upper_bound(contour, sheet_from_image, camera).value_or(0);
   return other;
+}
+
+std::optional<SolidMeasurement> measure_solid(const cv::Mat& bgr,
+                                              const std::vector<cv::Point2d>& contour,
+                                              const PlaneHomography& sheet_from_image,
+                                              const solid::PosedCamera& camera,
+                                              const SolidFitOptions& options) {
+  const SolidCandidates candidates =
+      fit_solid_candidates(bgr, contour, sheet_from_image, camera, options);
+  return choose_solid(candidates, contour, sheet_from_image, camera, options);
 }
 
 }  // namespace camruler::measure

@@ -17,6 +17,7 @@
 #include <opencv2/core.hpp>
 
 #include <optional>
+#include <string_view>
 #include <vector>
 
 namespace camruler::measure {
@@ -24,6 +25,8 @@ namespace camruler::measure {
 enum class SolidShape { kBox, kStandingCylinder, kLyingCylinder, kOther };
 // "box", "cylinder_standing", "cylinder_lying", "other".
 const char* solid_shape_name(SolidShape shape);
+std::optional<SolidShape> parse_solid_shape(
+    std::string_view name);  // the inverse of solid_shape_name
 
 struct SolidMeasurement {
   SolidShape shape = SolidShape::kOther;
@@ -62,6 +65,25 @@ std::optional<SolidMeasurement> measure_solid(const cv::Mat& bgr,
                                               const PlaneHomography& sheet_from_image,
                                               const solid::PosedCamera& camera,
                                               const SolidFitOptions& options);
+
+// Each model's best fit to a silhouette and what a solid must beat: the two steps of
+// measure_solid, apart so that a caller can see why an object is or is not a solid.
+struct SolidCandidates {
+  std::optional<SolidMeasurement> box, standing, lying;  // rms_px set; nullopt: no fit
+  double flat_rms_px = 1e300;  // the best flat rounded rectangle's or ellipse's
+  double max_rms_px = 0;       // a model further off does not describe the object
+  double view_deg = 0;         // angle between the plane's normal and the ray to the object
+};
+SolidCandidates fit_solid_candidates(const cv::Mat& bgr,
+                                     const std::vector<cv::Point2d>& contour_in_image,
+                                     const PlaneHomography& sheet_from_image,
+                                     const solid::PosedCamera& camera,
+                                     const SolidFitOptions& options);
+std::optional<SolidMeasurement> choose_solid(const SolidCandidates& candidates,
+                                             const std::vector<cv::Point2d>& contour_in_image,
+                                             const PlaneHomography& sheet_from_image,
+                                             const solid::PosedCamera& camera,
+                                             const SolidFitOptions& options);
 
 // Height at most: the silhouette's extent along the image of the plane's normal, taken as rising
 // straight above its point nearest the camera. nullopt when the camera gives no "up".

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "camruler/solid/posed_camera.h"
+#include "camruler/solid/silhouette_distance.h"
 
 #include <opencv2/core.hpp>
 
@@ -21,14 +22,27 @@ struct SilhouetteResidualOptions {
   double cap_px = 0;
 };
 
+// Signed distance of `p` to a convex polygon (positive inside, as cv::pointPolygonTest).
+double signed_distance_to_convex(const std::vector<cv::Point2f>& convex, const cv::Point2f& p);
+
 // Appends: the signed distance of every sampled observed point to the model's hull, then the
-// weighted distance of each hull vertex to the observed polygon (padded with zeros to
+// weighted distance of each hull vertex to the observed silhouette (padded with zeros to
 // `vertex_slots`, so that the residual vector's length does not change with the view).
 void append_silhouette_residuals(const std::vector<cv::Point2f>& model_hull,
                                  const std::vector<cv::Point2f>& sampled_observed,
-                                 const std::vector<cv::Point2f>& observed_polygon,
-                                 size_t vertex_slots, const SilhouetteResidualOptions& options,
-                                 std::vector<double>& r);
+                                 const SilhouetteDistance& observed, size_t vertex_slots,
+                                 const SilhouetteResidualOptions& options, std::vector<double>& r);
+
+// An observed silhouette as the fits read it: its outline with the lens distortion removed,
+// evenly sampled, and the signed distance to the whole outline.
+struct ObservedSilhouette {
+  std::vector<cv::Point2f> sampled;  // undistorted px
+  SilhouetteDistance distance;
+};
+
+// `outline_px`: the silhouette in the photo (distorted px); at most `max_samples` sampled points.
+ObservedSilhouette observe_silhouette(const PosedCamera& camera,
+                                      const std::vector<cv::Point2f>& outline_px, int max_samples);
 
 // At most `max_count` elements, evenly spaced.
 template <typename T>

@@ -50,8 +50,7 @@ bool hull_of(const PosedCamera& camera, const Cuboid& b, std::vector<cv::Point2f
 
 struct Problem {
   const PosedCamera& camera;
-  const std::vector<cv::Point2f>& silhouette;  // sampled observed contour
-  const std::vector<cv::Point2f>& observed_polygon;
+  const ObservedSilhouette& silhouette;
   const std::vector<cv::Point2f>& edge;  // sampled E_u
   double edge_weight;
   SilhouetteResidualOptions residual_options;
@@ -60,10 +59,11 @@ struct Problem {
     std::vector<cv::Point2f> hull, top;
     if (!hull_of(camera, from_params(x), hull, top)) return false;
     r.clear();
-    append_silhouette_residuals(hull, silhouette, observed_polygon, 8, residual_options, r);
+    append_silhouette_residuals(hull, silhouette.sampled, silhouette.distance, 8, residual_options,
+                                r);
     const double cap = residual_options.cap_px > 0 ? residual_options.cap_px : 1e300;
     for (const cv::Point2f& p : edge)
-      r.push_back(edge_weight * std::min(cap, std::abs(cv::pointPolygonTest(top, p, true))));
+      r.push_back(edge_weight * std::min(cap, std::abs(signed_distance_to_convex(top, p))));
     return true;
   }
 };
@@ -79,21 +79,28 @@ std::vector<cv::Point2f> project_cuboid_hull(const PosedCamera& camera, const Cu
 CuboidFitReport fit_cuboid(const PosedCamera& camera, const std::vector<cv::Point2f>& silhouette,
                            const std::vector<cv::Point2d>& upper_edge,
                            const std::vector<Cuboid>& starts, const CuboidFitOptions& options) {
-  CuboidFitReport report;
-  if (silhouette.size() < 8 || starts.empty()) {
+  if (silhouette.size() < 8) {
+    CuboidFitReport report;
     report.reason = "the silhouette is too small";
     return report;
   }
-  const std::vector<cv::Point2f> contour = undistorted(camera, silhouette);
+  return fit_cuboid(camera, observe_silhouette(camera, silhouette, options.max_silhouette_points),
+                    upper_edge, starts, options);
+}
+
+CuboidFitReport fit_cuboid(const PosedCamera& camera, const ObservedSilhouette& silhouette,
+                           const std::vector<cv::Point2d>& upper_edge,
+                           const std::vector<Cuboid>& starts, const CuboidFitOptions& options) {
+  CuboidFitReport report;
+  if (silhouette.sampled.size() < 8 || silhouette.distance.empty() || starts.empty()) {
+    report.reason = "the silhouette is too small";
+    return report;
+  }
   std::vector<cv::Point2f> edge;
   for (const cv::Point2d& p : upper_edge) edge.emplace_back(float(p.x), float(p.y));
   edge = undistorted(camera, edge);
-  // Contour points are the centres of the silhouette's boundary pixels: half a pixel inside.
-  // The polygon through them is what the hull is compared with.
-  const std::vector<cv::Point2f> sampled = evenly_sampled(contour, options.max_silhouette_points);
   const std::vector<cv::Point2f> sampled_edge = evenly_sampled(edge, options.max_edge_points);
-  const Problem problem{camera,          sampled, contour, sampled_edge, options.edge_weight,
-                        {options.cap_px}};
+  const Problem problem{camera, silhouette, sampled_edge, options.edge_weight, {options.cap_px}};
   std::vector<std::vector<double>> start_params;
   for (const Cuboid& s : starts)
     start_params.push_back({s.center_in_plane.x, s.center_in_plane.y, s.yaw_rad, s.length_mm,
@@ -109,9 +116,14 @@ CuboidFitReport fit_cuboid(const PosedCamera& camera, const std::vector<cv::Poin
   if (fit.width_mm > fit.length_mm)
     std::swap(fit.length_mm, fit.width_mm), fit.yaw_rad += CV_PI / 2;
   fit.yaw_rad = std::fmod(std::fmod(fit.yaw_rad, CV_PI) + CV_PI, CV_PI);
-  std::vector<double> r;
-  problem.residuals(best.x, r);
-  report.rms_px = std::sqrt(sum_of_squares(r) / double(std::max<size_t>(1, r.size())));
+  const auto rms_of = [&](const Problem& p) {
+    std::vector<double> r;
+    p.residuals(best.x, r);
+    return std::sqrt(sum_of_squares(r) / double(std::max<size_t>(1, r.size())));
+  };
+  report.rms_px = rms_of(problem);
+  const std::vector<cv::Point2f> no_edge;
+  report.silhouette_rms_px = rms_of({camera, silhouette, no_edge, 0, {options.cap_px}});
   report.reliable = report.rms_px <= options.reliable_rms_px && fit.height_mm > 1.0;
   if (!report.reliable) report.reason = "the cuboid does not match the silhouette well";
   report.cuboid = fit;

@@ -11,6 +11,7 @@
 //   if (fit.cuboid && fit.reliable) use(fit.cuboid->height_mm);
 #pragma once
 
+#include "camruler/solid/convex_silhouette.h"
 #include "camruler/solid/posed_camera.h"
 
 #include <opencv2/core.hpp>
@@ -42,7 +43,8 @@ struct CuboidFitOptions {
 
 struct CuboidFitReport {
   std::optional<Cuboid> cuboid;
-  double rms_px = 0;
+  double rms_px = 0;             // of all residuals at the fit (capped as in the options)
+  double silhouette_rms_px = 0;  // of the silhouette's alone (no top-face edge)
   bool reliable = false;
   std::string reason;
 };
@@ -50,6 +52,12 @@ struct CuboidFitReport {
 // `silhouette` and `upper_edge` in image pixels (distorted, as in the photo); `starts` are
 // initial guesses (at least one).
 CuboidFitReport fit_cuboid(const PosedCamera& camera, const std::vector<cv::Point2f>& silhouette,
+                           const std::vector<cv::Point2d>& upper_edge,
+                           const std::vector<Cuboid>& starts, const CuboidFitOptions& options);
+
+// The same, with the silhouette prepared once for several fits (`options.max_silhouette_points`
+// is then the caller's).
+CuboidFitReport fit_cuboid(const PosedCamera& camera, const ObservedSilhouette& silhouette,
                            const std::vector<cv::Point2d>& upper_edge,
                            const std::vector<Cuboid>& starts, const CuboidFitOptions& options);
 

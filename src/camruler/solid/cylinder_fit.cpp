@@ -39,7 +39,7 @@ namespace {
 // The shared part of both fits: the solid's points from its parameters, fitted to the silhouette.
 struct SilhouetteProblem {
   const PosedCamera& camera;
-  std::vector<cv::Point2f> sampled, polygon;
+  const ObservedSilhouette& silhouette;
   std::function<std::vector<cv::Point3d>(const std::vector<double>&)> points;
   size_t vertex_slots;
 
@@ -47,7 +47,8 @@ struct SilhouetteProblem {
     std::vector<cv::Point2f> hull;
     if (!projected_hull(camera, points(x), hull)) return false;
     r.clear();
-    append_silhouette_residuals(hull, sampled, polygon, vertex_slots, {cap}, r);
+    append_silhouette_residuals(hull, silhouette.sampled, silhouette.distance, vertex_slots, {cap},
+                                r);
     return true;
   }
 };
@@ -80,12 +81,13 @@ std::optional<SolvedParams> solve(const SilhouetteProblem& problem,
   return SolvedParams{best.x, std::sqrt(sum_of_squares(r) / double(std::max<size_t>(1, r.size())))};
 }
 
-SilhouetteProblem problem_for(const PosedCamera& camera, const std::vector<cv::Point2f>& silhouette,
+SilhouetteProblem problem_for(const PosedCamera& camera, const ObservedSilhouette& silhouette,
                               const CylinderFitOptions& options) {
-  SilhouetteProblem p{camera, {}, undistorted(camera, silhouette), {}, 0};
-  p.sampled = evenly_sampled(p.polygon, options.max_silhouette_points);
-  p.vertex_slots = size_t(2 * options.points_per_rim);
-  return p;
+  return {camera, silhouette, {}, size_t(2 * options.points_per_rim)};
+}
+
+bool usable(const ObservedSilhouette& silhouette) {
+  return silhouette.sampled.size() >= 8 && !silhouette.distance.empty();
 }
 
 StandingCylinder standing_from(const std::vector<double>& x) {
@@ -101,8 +103,27 @@ LyingCylinder lying_from(const std::vector<double>& x) {
 CylinderFitReport<StandingCylinder> fit_standing_cylinder(
     const PosedCamera& camera, const std::vector<cv::Point2f>& silhouette,
     const std::vector<StandingCylinder>& starts, const CylinderFitOptions& options) {
+  if (silhouette.size() < 8) return {};
+  return fit_standing_cylinder(
+      camera, observe_silhouette(camera, silhouette, options.max_silhouette_points), starts,
+      options);
+}
+
+CylinderFitReport<LyingCylinder> fit_lying_cylinder(const PosedCamera& camera,
+                                                    const std::vector<cv::Point2f>& silhouette,
+                                                    const std::vector<LyingCylinder>& starts,
+                                                    const CylinderFitOptions& options) {
+  if (silhouette.size() < 8) return {};
+  return fit_lying_cylinder(camera,
+                            observe_silhouette(camera, silhouette, options.max_silhouette_points),
+                            starts, options);
+}
+
+CylinderFitReport<StandingCylinder> fit_standing_cylinder(
+    const PosedCamera& camera, const ObservedSilhouette& silhouette,
+    const std::vector<StandingCylinder>& starts, const CylinderFitOptions& options) {
   CylinderFitReport<StandingCylinder> report;
-  if (silhouette.size() < 8 || starts.empty()) return report;
+  if (!usable(silhouette) || starts.empty()) return report;
   SilhouetteProblem problem = problem_for(camera, silhouette, options);
   problem.points = [&](const std::vector<double>& x) {
     return rim_points(standing_from(x), options.points_per_rim);
@@ -118,11 +139,11 @@ CylinderFitReport<StandingCylinder> fit_standing_cylinder(
 }
 
 CylinderFitReport<LyingCylinder> fit_lying_cylinder(const PosedCamera& camera,
-                                                    const std::vector<cv::Point2f>& silhouette,
+                                                    const ObservedSilhouette& silhouette,
                                                     const std::vector<LyingCylinder>& starts,
                                                     const CylinderFitOptions& options) {
   CylinderFitReport<LyingCylinder> report;
-  if (silhouette.size() < 8 || starts.empty()) return report;
+  if (!usable(silhouette) || starts.empty()) return report;
   SilhouetteProblem problem = problem_for(camera, silhouette, options);
   problem.points = [&](const std::vector<double>& x) {
     return rim_points(lying_from(x), options.points_per_rim);

@@ -9,6 +9,7 @@
 //   if (fit.cylinder) use(2 * fit.cylinder->radius_mm, fit.cylinder->height_mm);
 #pragma once
 
+#include "camruler/solid/convex_silhouette.h"
 #include "camruler/solid/posed_camera.h"
 
 #include <opencv2/core.hpp>
@@ -52,6 +53,16 @@ CylinderFitReport<StandingCylinder> fit_standing_cylinder(
     const std::vector<StandingCylinder>& starts, const CylinderFitOptions& options);
 CylinderFitReport<LyingCylinder> fit_lying_cylinder(const PosedCamera& camera,
                                                     const std::vector<cv::Point2f>& silhouette,
+                                                    const std::vector<LyingCylinder>& starts,
+                                                    const CylinderFitOptions& options);
+
+// The same, with the silhouette prepared once for several fits (`options.max_silhouette_points`
+// is then the caller's).
+CylinderFitReport<StandingCylinder> fit_standing_cylinder(
+    const PosedCamera& camera, const ObservedSilhouette& silhouette,
+    const std::vector<StandingCylinder>& starts, const CylinderFitOptions& options);
+CylinderFitReport<LyingCylinder> fit_lying_cylinder(const PosedCamera& camera,
+                                                    const ObservedSilhouette& silhouette,
                                                     const std::vector<LyingCylinder>& starts,
                                                     const CylinderFitOptions& options);
 
