@@ -137,6 +137,30 @@ TEST(ObjectSegmenter, WhiteCardOnWhitePaperIsFoundWholeByItsOutline) {
   expect_one_object_of_size(objects, 85.6, 54.0, 0.6);
 }
 
+TEST(ObjectSegmenter, PastelNoteAcrossTheSheetEdgeIsFoundWholeByItsColour) {
+  TopDownScene scene;
+  // A pale yellow sticky note, nearly as bright as the paper, over the sheet's left edge: no
+  // closed outline on the paper encloses it, and its colour is too faint for the object
+  // threshold.
+  scene.fill_rect({28, 120}, {76, 76}, 0, cv::Scalar(185, 228, 236));
+  const auto objects = scene.segment();
+  expect_one_object_of_size(objects, 76.0, 76.0, 1.0);
+}
+
+TEST(ObjectSegmenter, PinkPadOverTheSheetsTopEdgeIsFoundWhole) {
+  TopDownScene scene;
+  // A light pink pad: its colour is clear, its difference from paper below the object threshold.
+  scene.fill_rect({100, 20}, {76, 76}, 0, cv::Scalar(190, 150, 240));
+  const auto objects = scene.segment();
+  ASSERT_EQ(objects.size(), 1u);
+  const cv::Size2d size = sorted_size(objects[0]);
+  // Along the sheet's edge its size is exact; across it, the part on the table comes from the
+  // coarse GrabCut region, which runs a few millimetres long.
+  EXPECT_NEAR(size.height, 76.0, 1.0);
+  EXPECT_GT(size.width, 75.0);
+  EXPECT_LT(size.width, 82.0);
+}
+
 TEST(ObjectSegmenter, MultiColouredCardIsOneObject) {
   TopDownScene scene;
   // Maroon card, a yellow band across its top, a white name strip along its bottom edge (white

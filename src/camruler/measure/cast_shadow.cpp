@@ -24,7 +24,8 @@ cv::Vec3f chroma_shift(const cv::Vec3b& p, const cv::Vec3f& q) {
 
 }  // namespace
 
-cv::Mat coloured_like(const cv::Mat& bgr_u8, const cv::Mat& paper, const cv::Mat& core) {
+cv::Mat coloured_like(const cv::Mat& bgr_u8, const cv::Mat& paper, const cv::Mat& core,
+                      double min_mean_shift) {
   cv::Mat out = cv::Mat::zeros(bgr_u8.size(), CV_8U);
   cv::Vec3d mean(0, 0, 0);
   int n = 0;
@@ -37,7 +38,7 @@ cv::Mat coloured_like(const cv::Mat& bgr_u8, const cv::Mat& paper, const cv::Mat
   if (n == 0) return out;
   mean /= n;
   const double length2 = mean.dot(mean);
-  if (length2 < 0.1 * 0.1) return out;
+  if (length2 < min_mean_shift * min_mean_shift) return out;
   const cv::Vec3f direction(mean / length2);
   for (int y = 0; y < out.rows; ++y) {
     const cv::Vec3b* p = bgr_u8.ptr<cv::Vec3b>(y);

@@ -25,8 +25,9 @@ cv::Mat shadow_like_pixels(const cv::Mat& luma_ratio, const cv::Mat& chroma,
 // Pixels whose colour shift from paper points the way the mean shift over `core` does, at least
 // half as far (CV_8U, 255): the object's own colour, also where it is shaded. A shadow's tint
 // (the blue of skylight) points elsewhere unless the object is of that colour itself. All zero
-// when the core is too grey to have a direction.
-cv::Mat coloured_like(const cv::Mat& bgr_u8, const cv::Mat& paper_bgr_f32, const cv::Mat& core);
+// when the core is too grey to have a direction: its mean shift is under `min_mean_shift`.
+cv::Mat coloured_like(const cv::Mat& bgr_u8, const cv::Mat& paper_bgr_f32, const cv::Mat& core,
+                      double min_mean_shift = 0.1);
 
 // The shadow-like pixels that cannot be the object's own surface in other light: those not of
 // the colour of its `core` (coloured_like). None for a grey core: a grey object shades into

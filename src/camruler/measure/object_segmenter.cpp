@@ -1,6 +1,7 @@
 #include "camruler/measure/object_segmenter.h"
 
 #include "camruler/measure/cast_shadow.h"
+#include "camruler/measure/pale_colour_regions.h"
 #include "camruler/measure/pale_object_edges.h"
 #include "camruler/measure/paper_illumination.h"
 #include "camruler/measure/seeded_rng.h"
@@ -118,10 +119,16 @@ cv::Mat growth_cone(const cv::Mat& component, const cv::Rect& inner) {
   return cone;
 }
 
+// Below this "unlike paper" level a pixel in the strip along the sheet's edge is bare paper.
+constexpr double kBarePaperLevel = 0.06;
+
 // Grows an object crossing the sheet's edge onto the table: GrabCut seeded with its part on the
 // paper as foreground, the bare paper and the table away from where it crosses as background.
+// `bare_edge_paper`: the bare paper in the strip along the sheet's edge that `on_sheet` leaves
+// out; a pale object looks more like it than like the table, so it is background too.
 cv::Mat grow_onto_table(const cv::Mat& rect, const cv::Mat& component, const cv::Mat& on_sheet,
-                        const cv::Rect& inner, const cv::Rect& box, int pad) {
+                        const cv::Mat& bare_edge_paper, const cv::Rect& inner, const cv::Rect& box,
+                        int pad) {
   const cv::Mat k3 = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(3, 3));
   const cv::Rect roi =
       cv::Rect(box.x - pad, box.y - pad, box.width + 2 * pad, box.height + 2 * pad) &
@@ -131,6 +138,7 @@ cv::Mat grow_onto_table(const cv::Mat& rect, const cv::Mat& component, const cv:
   // On the paper the colour analysis has decided (shadows already cut): only the table is open.
   gc.setTo(cv::GC_BGD, on_sheet(roi) & ~component(roi));
   gc.setTo(cv::GC_BGD, ~on_sheet(roi) & ~cone(roi));
+  gc.setTo(cv::GC_BGD, bare_edge_paper(roi));
   cv::Mat seed;
   cv::erode(component(roi), seed, k3);
   if (cv::countNonZero(seed) == 0) return component;
@@ -205,7 +213,7 @@ cv::Mat pale_outline_mask(const cv::Mat& fine_rect, const cv::Mat& fine_paper,
 // Everything the segmenter knows about the rectified sheet at coarse resolution.
 struct CoarseScene {
   Grid grid;
-  cv::Mat rect, on_sheet, diff, object_mask, shadow_like;
+  cv::Mat rect, paper, on_sheet, diff, chroma, object_mask, shadow_like;
 };
 
 // The regions an outline encloses, sorted: `own` are not mostly shadow-coloured; a mostly
@@ -272,6 +280,10 @@ cv::Mat coarse_objects(const cv::Mat& bgr, const PlaneHomography& sheet_from_ima
   cv::Mat colour = (scene.diff > options.object_threshold) & scene.on_sheet;
   const cv::Mat k3 = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(3, 3));
   cv::morphologyEx(colour, colour, cv::MORPH_OPEN, k3);
+  PaleColourOptions pale;
+  pale.min_area_mm2 = 10 * options.min_object_area_mm2;
+  colour |= pale_colour_regions(scene.rect, scene.paper, scene.chroma, scene.shadow_like, colour,
+                                scene.on_sheet, scene.grid.px_per_mm, pale);
   // Pale objects: outlines found on a grid twice as fine, where the thin edge lines still show.
   // A photo too coarse to resolve them blurs handwriting into closed loops instead.
   const double photo_px_per_mm = sheet_from_image.inverse().local_scale(cv::Point2d(W / 2, H / 2));
@@ -352,10 +364,11 @@ std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,
   auto illumination =
       PaperIllumination::fit(scene.rect, scene.on_sheet, c_ppm, {m * c_ppm, m * c_ppm});
   if (!illumination) return {};
-  const cv::Mat paper = illumination->render(coarse.size, c_ppm, coarse.origin_mm);
+  scene.paper = illumination->render(coarse.size, c_ppm, coarse.origin_mm);
+  const cv::Mat& paper = scene.paper;
   scene.diff = paper_difference(scene.rect, paper);
-  scene.shadow_like = shadow_like_pixels(luma_ratio(scene.rect, paper),
-                                         paper_chroma_difference(scene.rect, paper), {});
+  scene.chroma = paper_chroma_difference(scene.rect, paper);
+  scene.shadow_like = shadow_like_pixels(luma_ratio(scene.rect, paper), scene.chroma, {});
   scene.object_mask = coarse_objects(bgr, sheet_from_image, *illumination, scene, W, H, m, options);
   const cv::Mat& object_mask = scene.object_mask;
   const cv::Mat& diff = scene.diff;
@@ -370,6 +383,8 @@ std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,
   const cv::Rect sheet_rect_px = sheet_rect(coarse, W, H, edge_mm);
   const cv::Rect sheet_inner(sheet_rect_px.tl() + cv::Point(1, 1),
                              sheet_rect_px.br() - cv::Point(2, 2));
+  const cv::Mat bare_edge_paper =
+      rect_mask(coarse.size, sheet_rect(coarse, W, H, 0)) & ~on_sheet & (diff < kBarePaperLevel);
   // One object from its coarse region; `excluded`: the coarse pixels of objects it touches.
   auto segment_component = [&](const cv::Mat& component,
                                const cv::Mat& excluded) -> std::optional<SegmentedObject> {
@@ -381,8 +396,8 @@ std::vector<SegmentedObject> segment_objects(const cv::Mat& bgr,
 
     cv::Mat full_component = component;
     if (object.overhangs_sheet)
-      full_component =
-          grow_onto_table(scene.rect, component, on_sheet, sheet_inner, box, int(m * c_ppm));
+      full_component = grow_onto_table(scene.rect, component, on_sheet, bare_edge_paper,
+                                       sheet_inner, box, int(m * c_ppm));
     object.shadow_fraction = shadow_fraction(full_component, diff, on_sheet, scene.shadow_like,
                                              options.object_threshold);
 

@@ -1,5 +1,6 @@
 #include "camruler/measure/touching_objects.h"
 
+#include "camruler/measure/mask_shape.h"
 #include "camruler/measure/seeded_rng.h"
 
 #include <opencv2/imgproc.hpp>
@@ -7,35 +8,12 @@
 #include <vector>
 
 namespace camruler::measure {
-namespace {
-
-double solidity(const cv::Mat& mask) {
-  std::vector<cv::Point> points;
-  cv::findNonZero(mask, points);
-  if (points.size() < 3) return 0;
-  std::vector<cv::Point> hull;
-  cv::convexHull(points, hull);
-  const double hull_area = cv::contourArea(hull);
-  return hull_area > 0 ? std::min(1.0, cv::countNonZero(mask) / hull_area) : 0;
-}
-
-cv::Mat largest_piece(const cv::Mat& mask) {
-  cv::Mat labels, stats, centroids;
-  const int count = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
-  int best = 0, best_area = 0;
-  for (int label = 1; label < count; ++label)
-    if (stats.at<int>(label, cv::CC_STAT_AREA) > best_area)
-      best = label, best_area = stats.at<int>(label, cv::CC_STAT_AREA);
-  return best ? cv::Mat(labels == best) : cv::Mat::zeros(mask.size(), CV_8U);
-}
-
-}  // namespace
 
 std::vector<cv::Mat> split_touching_objects(const cv::Mat& region, const cv::Mat& bgr,
                                             const TouchingSplitOptions& options) {
   const cv::Rect box = cv::boundingRect(region);
   const int area = cv::countNonZero(region);
-  if (area < 50 || solidity(region(box)) > options.max_union_solidity) return {region};
+  if (area < 50 || mask_solidity(region(box)) > options.max_union_solidity) return {region};
   cv::Mat lab;
   cv::Mat bgr_f;
   bgr(box).convertTo(bgr_f, CV_32FC3, 1.0 / 255);
@@ -63,7 +41,7 @@ std::vector<cv::Mat> split_touching_objects(const cv::Mat& region, const cv::Mat
     cv::morphologyEx(p, p, cv::MORPH_OPEN, k3);
     p = largest_piece(p);
     if (cv::countNonZero(p) < options.min_part_fraction * area ||
-        solidity(p) < options.min_part_solidity)
+        mask_solidity(p) < options.min_part_solidity)
       return {region};
   }
   // Every pixel of the region goes to the nearer part.
