@@ -77,7 +77,7 @@ int run_locate(const LocateArgs& a) {
   std::optional<CameraIntrinsics> intrinsics;
   if (!a.calib.empty()) {
     auto read = io::read_camera_intrinsics(a.calib);
-    if (auto* e = std::get_if<std::string>(&read)) {
+    if (const std::string* e = read ? nullptr : &read.error().message) {
       std::cerr << me << *e << ".\n";
       return kExitInput;
     }
@@ -127,7 +127,7 @@ int run_locate(const LocateArgs& a) {
   plane::PlaneCalibration cal;
   if (!a.plane_file.empty()) {
     auto read = io::read_plane_calibration(a.plane_file);
-    if (auto* e = std::get_if<std::string>(&read)) {
+    if (const std::string* e = read ? nullptr : &read.error().message) {
       std::cerr << me << *e << ".\n";
       return kExitInput;
     }

@@ -69,7 +69,7 @@ int run_plane_calibrate(const PlaneCalibrateArgs& a) {
   options.exhaustive_search = a.exhaustive;
   if (!a.calib.empty()) {
     auto intrinsics = io::read_camera_intrinsics(a.calib);
-    if (auto* e = std::get_if<std::string>(&intrinsics)) {
+    if (const std::string* e = intrinsics ? nullptr : &intrinsics.error().message) {
       std::cerr << me << *e << ".\n";
       return kExitInput;
     }

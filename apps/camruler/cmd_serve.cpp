@@ -95,7 +95,7 @@ RunFn setup_serve(CLI::App& sub) {
     handlers.measure = server::make_measure_handler({.detector = detector.get()});
     if (!args->plane_file.empty()) {
       auto read = io::read_plane_calibration(args->plane_file);
-      if (auto* error = std::get_if<std::string>(&read)) {
+      if (const std::string* error = read ? nullptr : &read.error().message) {
         std::cerr << "camruler serve: " << *error << ".\n";
         return kExitInput;
       }

@@ -71,7 +71,7 @@ RunFn setup_stereo_collect(CLI::App& sub) {
     std::optional<stereo::StereoCalibration> calib;
     if (!o->calib.empty()) {
       auto read = io::read_stereo_calibration(o->calib);
-      if (auto* e = std::get_if<std::string>(&read)) {
+      if (const std::string* e = read ? nullptr : &read.error().message) {
         std::cerr << me << *e << "\n";
         return kExitInput;
       }

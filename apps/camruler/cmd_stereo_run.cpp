@@ -46,11 +46,8 @@ int fail(int code, const std::string& message) {
 
 // A bad input is the calibration file's (its size or its missing extrinsics).
 int fail(const stereo::PipelineError& e, const std::string& calib) {
-  using stereo::PipelineStatus;
-  const int code = e.status == PipelineStatus::kInvalidOptions ? kExitUsage
-                   : e.status == PipelineStatus::kBadInput     ? kExitInput
-                                                               : kExitModel;
-  return fail(code, (e.status == PipelineStatus::kBadInput ? calib + ": " : "") + e.message + ".");
+  return fail(exit_code_of(e.status),
+              (e.status == Status::kBadInput ? calib + ": " : "") + e.message + ".");
 }
 
 void add_flags(CLI::App& sub, Options& o) {
@@ -120,7 +117,7 @@ int complete_options(Options& o) {
   p.disparity = *disparity;
   if (!o.calib.empty()) {
     auto read = io::read_stereo_calibration(o.calib);
-    if (auto* e = std::get_if<std::string>(&read)) return fail(kExitInput, *e);
+    if (!read) return fail(exit_code_of(read.status()), read.error().message);
     p.calibration = std::get<stereo::StereoCalibration>(std::move(read));
   }
   p.rectify = !o.no_rectify;

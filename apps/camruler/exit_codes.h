@@ -1,6 +1,8 @@
 // Exit codes of the camruler program, documented in docs/CLI.md. Stable: scripts depend on them.
 #pragma once
 
+#include "camruler/core/status.h"
+
 namespace camruler::app {
 
 enum ExitCode : int {
@@ -15,5 +17,9 @@ enum ExitCode : int {
   kExitOutput = 7,     // an output file could not be written
   kExitInternal = 70,  // a bug: please report it
 };
+
+// The exit code of a library result's status (core/status.h): every command derives its code
+// from the status here, so one kind of failure has one code whichever command meets it.
+ExitCode exit_code_of(Status status);
 
 }  // namespace camruler::app

@@ -73,7 +73,7 @@ TEST(ImageAdmission, AFillByteBeforeTheFrameHidesNoSize) {
   auto admitted = admit_image(jpeg, "bomb.jpg", {});
   ASSERT_TRUE(std::holds_alternative<LoadError>(admitted));
   const LoadError& e = std::get<LoadError>(admitted);
-  EXPECT_EQ(e.kind, LoadErrorKind::kTooLarge);
+  EXPECT_EQ(e.status, LoadErrorKind::kTooLarge);
   EXPECT_NE(e.message.find("bomb.jpg: the image is 32000x32000, over the limit of 200 megapixels"),
             std::string::npos)
       << e.message;
@@ -83,19 +83,19 @@ TEST(ImageAdmission, ATinyJpegCannotClaimALargeImage) {
   // Under the pixel limit, but 700 bytes cannot hold one bit per block of 196 megapixels.
   auto admitted = admit_image(testing::jpeg_claiming(14000, 14000), "cut.jpg", {});
   ASSERT_TRUE(std::holds_alternative<LoadError>(admitted));
-  EXPECT_EQ(std::get<LoadError>(admitted).kind, LoadErrorKind::kTruncated);
+  EXPECT_EQ(std::get<LoadError>(admitted).status, LoadErrorKind::kTruncated);
   EXPECT_NE(std::get<LoadError>(admitted).message.find("14000x14000"), std::string::npos);
 }
 
 TEST(ImageAdmission, WebpAndTiffBombsAreRefusedFromTheirHeaders) {
   auto webp = admit_image(testing::webp_of_one_colour(16383, 16383), "bomb.webp", {});
   ASSERT_TRUE(std::holds_alternative<LoadError>(webp));
-  EXPECT_EQ(std::get<LoadError>(webp).kind, LoadErrorKind::kTooLarge);
+  EXPECT_EQ(std::get<LoadError>(webp).status, LoadErrorKind::kTooLarge);
   EXPECT_NE(std::get<LoadError>(webp).message.find("16383x16383"), std::string::npos);
   // 144 MP: under the JPEG limit, over the limit of formats decoded at full size only.
   auto tiff = admit_image(testing::tiff_of_one_value(12000, 12000), "bomb.tiff", {});
   ASSERT_TRUE(std::holds_alternative<LoadError>(tiff));
-  EXPECT_EQ(std::get<LoadError>(tiff).kind, LoadErrorKind::kTooLarge);
+  EXPECT_EQ(std::get<LoadError>(tiff).status, LoadErrorKind::kTooLarge);
   EXPECT_NE(std::get<LoadError>(tiff).message.find("over the limit of 100 megapixels for TIFF"),
             std::string::npos)
       << std::get<LoadError>(tiff).message;
@@ -120,7 +120,7 @@ TEST(ImageAdmission, FormatsOutsideThePolicyAreRefused) {
   for (const char* ext : {".tiff", ".bmp"}) {
     auto admitted = admit_image(encoded(ext, {20, 10}), "scan", policy);
     ASSERT_TRUE(std::holds_alternative<LoadError>(admitted)) << ext;
-    EXPECT_EQ(std::get<LoadError>(admitted).kind, LoadErrorKind::kNotAnImage);
+    EXPECT_EQ(std::get<LoadError>(admitted).status, LoadErrorKind::kNotAnImage);
     EXPECT_NE(std::get<LoadError>(admitted).message.find("(JPEG, PNG or WebP expected)"),
               std::string::npos);
   }
@@ -140,7 +140,7 @@ TEST(ImageAdmission, BmpHeightMayBeNegative) {
   std::memcpy(bmp.data() + 18, &negative, 4);
   auto admitted = admit_image(bmp, "b.bmp", {});
   ASSERT_TRUE(std::holds_alternative<LoadError>(admitted));
-  EXPECT_EQ(std::get<LoadError>(admitted).kind, LoadErrorKind::kNotAnImage);
+  EXPECT_EQ(std::get<LoadError>(admitted).status, LoadErrorKind::kNotAnImage);
 }
 
 TEST(ImageAdmission, BrokenHeadersAreNotImages) {
@@ -149,12 +149,13 @@ TEST(ImageAdmission, BrokenHeadersAreNotImages) {
   EXPECT_EQ(std::get<LoadError>(text).message,
             "notes.jpg: not a readable image (JPEG, PNG, TIFF, BMP or WebP expected)");
   auto png = bytes_of(std::string("\x89PNG\r\n\x1A\n", 8) + std::string(200, '\0'));
-  EXPECT_EQ(std::get<LoadError>(admit_image(png, "x.png", {})).kind, LoadErrorKind::kNotAnImage);
+  EXPECT_EQ(std::get<LoadError>(admit_image(png, "x.png", {})).status, LoadErrorKind::kNotAnImage);
   auto tiff = bytes_of(std::string("II*\0\xFF\xFF\xFF\x7F", 8));
-  EXPECT_EQ(std::get<LoadError>(admit_image(tiff, "x.tif", {})).kind, LoadErrorKind::kNotAnImage);
+  EXPECT_EQ(std::get<LoadError>(admit_image(tiff, "x.tif", {})).status, LoadErrorKind::kNotAnImage);
   auto webp = bytes_of(std::string("RIFF\x10\0\0\0WEBPVP8 ", 16));
-  EXPECT_EQ(std::get<LoadError>(admit_image(webp, "x.webp", {})).kind, LoadErrorKind::kNotAnImage);
-  EXPECT_EQ(std::get<LoadError>(admit_image({}, "e.jpg", {})).kind, LoadErrorKind::kEmpty);
+  EXPECT_EQ(std::get<LoadError>(admit_image(webp, "x.webp", {})).status,
+            LoadErrorKind::kNotAnImage);
+  EXPECT_EQ(std::get<LoadError>(admit_image({}, "e.jpg", {})).status, LoadErrorKind::kEmpty);
 }
 
 }  // namespace

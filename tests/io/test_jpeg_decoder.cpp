@@ -190,7 +190,7 @@ TEST(JpegDecoder, FilesCutBeforeAnyRowAreErrors) {
     const std::vector<uint8_t> cut(whole.begin(), whole.begin() + long(kept));
     auto loaded = decode_image(cut, "cut.jpg");
     ASSERT_TRUE(std::holds_alternative<LoadError>(loaded));
-    EXPECT_EQ(std::get<LoadError>(loaded).kind, LoadErrorKind::kTruncated)
+    EXPECT_EQ(std::get<LoadError>(loaded).status, LoadErrorKind::kTruncated)
         << std::get<LoadError>(loaded).message;
     EXPECT_NE(std::get<LoadError>(loaded).message.find("cut.jpg: the JPEG file is truncated"),
               std::string::npos);

@@ -88,7 +88,7 @@ TEST(PlaneCalibrationBackground, StoredRelativeToTheFileAndResolvedOnReading) {
   fs::remove_all(moved);
   fs::rename(dir, moved);
   auto read = read_plane_calibration((moved / "calib" / "plane.yaml").string());
-  ASSERT_TRUE(std::holds_alternative<plane::PlaneCalibration>(read)) << std::get<std::string>(read);
+  ASSERT_TRUE(std::holds_alternative<plane::PlaneCalibration>(read)) << read.error().message;
   const plane::PlaneCalibration& back = std::get<plane::PlaneCalibration>(read);
   ASSERT_TRUE(back.background);
   EXPECT_TRUE(fs::equivalent(back.background->path, moved / "photos" / "empty.png"));
@@ -129,8 +129,8 @@ TEST(PlaneCalibrationBackground, ABackgroundWithoutItsHashIsRefused) {
   c.background = plane::BackgroundReference{(dir / "empty.png").string(), {64, 48}, ""};
   ASSERT_EQ(write_plane_calibration(yaml.string(), c), "");
   auto read = read_plane_calibration(yaml.string());
-  ASSERT_TRUE(std::holds_alternative<std::string>(read));
-  EXPECT_NE(std::get<std::string>(read).find("without its size or hash"), std::string::npos);
+  ASSERT_TRUE(!read.has_value());
+  EXPECT_NE(read.error().message.find("without its size or hash"), std::string::npos);
 }
 
 TEST(PlaneCalibrateCli, KeepBackgroundNamesThePhotoInTheCalibration) {
@@ -158,7 +158,7 @@ TEST(PlaneCalibrateCli, KeepBackgroundNamesThePhotoInTheCalibration) {
                            yaml.string() + "' --keep-background");
   ASSERT_EQ(r.code, app::kExitOk) << r.output;
   auto read = read_plane_calibration(yaml.string());
-  ASSERT_TRUE(std::holds_alternative<plane::PlaneCalibration>(read)) << std::get<std::string>(read);
+  ASSERT_TRUE(std::holds_alternative<plane::PlaneCalibration>(read)) << read.error().message;
   const plane::PlaneCalibration& c = std::get<plane::PlaneCalibration>(read);
   ASSERT_TRUE(c.background);
   EXPECT_TRUE(fs::equivalent(c.background->path, photo));

@@ -131,7 +131,7 @@ TEST(PlaneCalibrationIo, YamlRoundTripKeepsTheMapping) {
       (std::filesystem::temp_directory_path() / "camruler_plane_test.yaml").string();
   ASSERT_EQ(io::write_plane_calibration(path, c.cal), "");
   auto read = io::read_plane_calibration(path);
-  ASSERT_TRUE(std::holds_alternative<PlaneCalibration>(read)) << std::get<std::string>(read);
+  ASSERT_TRUE(std::holds_alternative<PlaneCalibration>(read)) << read.error().message;
   const PlaneCalibration& back = std::get<PlaneCalibration>(read);
   EXPECT_EQ(back.image_size, c.cal.image_size);
   EXPECT_EQ(back.board.inner_cols, c.cal.board.inner_cols);
@@ -150,8 +150,8 @@ TEST(PlaneCalibrationIo, YamlRoundTripKeepsTheMapping) {
 
 TEST(PlaneCalibrationIo, WrongFilesGiveSentences) {
   auto missing = io::read_plane_calibration("/nonexistent/plane.yaml");
-  ASSERT_TRUE(std::holds_alternative<std::string>(missing));
-  EXPECT_NE(std::get<std::string>(missing).find("does not exist"), std::string::npos);
+  ASSERT_TRUE(!missing.has_value());
+  EXPECT_NE(missing.error().message.find("does not exist"), std::string::npos);
   const std::string path =
       (std::filesystem::temp_directory_path() / "camruler_not_plane.yaml").string();
   {
@@ -160,8 +160,8 @@ TEST(PlaneCalibrationIo, WrongFilesGiveSentences) {
     fs << "image_width" << 640 << "image_height" << 480;
   }
   auto other = io::read_plane_calibration(path);
-  ASSERT_TRUE(std::holds_alternative<std::string>(other));
-  EXPECT_NE(std::get<std::string>(other).find("plane calibrate"), std::string::npos);
+  ASSERT_TRUE(!other.has_value());
+  EXPECT_NE(other.error().message.find("plane calibrate"), std::string::npos);
   auto intrinsics = io::read_camera_intrinsics(path);
   ASSERT_TRUE(std::holds_alternative<CameraIntrinsics>(intrinsics));
   EXPECT_EQ(std::get<CameraIntrinsics>(intrinsics).image_size, cv::Size(640, 480));

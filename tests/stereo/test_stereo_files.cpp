@@ -48,8 +48,7 @@ TEST(StereoCalibrationFile, RoundTrips) {
     const std::string path = temp_path(std::string("rig") + ext);
     ASSERT_EQ(io::write_stereo_calibration(path, c), "");
     auto read = io::read_stereo_calibration(path);
-    ASSERT_TRUE(std::holds_alternative<stereo::StereoCalibration>(read))
-        << std::get<std::string>(read);
+    ASSERT_TRUE(std::holds_alternative<stereo::StereoCalibration>(read)) << read.error().message;
     const auto& r = std::get<stereo::StereoCalibration>(read);
     EXPECT_EQ(r.image_size, c.image_size);
     expect_same(r.left_camera_matrix, c.left_camera_matrix);
@@ -89,27 +88,27 @@ TEST(StereoCalibrationFile, ReadsOpenCvSamplesIntrinsicsAndExtrinsicsFiles) {
   EXPECT_NEAR(std::get<stereo::StereoCalibration>(b).baseline(), c.baseline(), 1e-9);
   // The extrinsics alone lack the intrinsics.
   auto e = io::read_stereo_calibration(extr);
-  ASSERT_TRUE(std::holds_alternative<std::string>(e));
-  EXPECT_NE(std::get<std::string>(e).find("M1"), std::string::npos);
+  ASSERT_TRUE(!e.has_value());
+  EXPECT_NE(e.error().message.find("M1"), std::string::npos);
   std::filesystem::remove(intr);
   std::filesystem::remove(extr);
 }
 
 TEST(StereoCalibrationFile, BadFilesGetASentence) {
   auto missing = io::read_stereo_calibration("/nonexistent/rig.yml");
-  ASSERT_TRUE(std::holds_alternative<std::string>(missing));
-  EXPECT_NE(std::get<std::string>(missing).find("does not exist"), std::string::npos);
+  ASSERT_TRUE(!missing.has_value());
+  EXPECT_NE(missing.error().message.find("does not exist"), std::string::npos);
   const std::string junk = temp_path("junk.yml");
   std::ofstream(junk) << "this is not yaml: [";
-  EXPECT_TRUE(std::holds_alternative<std::string>(io::read_stereo_calibration(junk)));
+  EXPECT_TRUE(!io::read_stereo_calibration(junk).has_value());
   {
     cv::FileStorage fs(junk, cv::FileStorage::WRITE);
     fs << "M1" << cv::Mat::eye(2, 2, CV_64F) << "D1" << cv::Mat::zeros(1, 5, CV_64F) << "M2"
        << cv::Mat::eye(3, 3, CV_64F) << "D2" << cv::Mat::zeros(1, 5, CV_64F);
   }
   auto shape = io::read_stereo_calibration(junk);
-  ASSERT_TRUE(std::holds_alternative<std::string>(shape));
-  EXPECT_NE(std::get<std::string>(shape).find("shape"), std::string::npos);
+  ASSERT_TRUE(!shape.has_value());
+  EXPECT_NE(shape.error().message.find("shape"), std::string::npos);
   std::filesystem::remove(junk);
 }
 

@@ -98,6 +98,12 @@ std::string_view disc_position_name(DiscPosition position) {
   return "";
 }
 
+std::optional<DiscPosition> parse_disc_position(std::string_view name) {
+  for (const auto& [position, position_name] : kPositionNames)
+    if (name == position_name) return position;
+  return std::nullopt;
+}
+
 std::optional<ReferenceSpec> parse_reference_spec(std::string_view raw, std::string* error) {
   std::string text(raw);
   std::transform(text.begin(), text.end(), text.begin(),

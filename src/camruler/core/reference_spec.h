@@ -34,6 +34,7 @@ enum class DiscPosition {
 
 // The word after '@' ("top-left"); "" for kAny, "X,Y" is not named.
 std::string_view disc_position_name(DiscPosition position);
+std::optional<DiscPosition> parse_disc_position(std::string_view name);  // the inverse
 
 inline constexpr double kMaxReferenceSideMm = 2000.0;  // larger is not a reference on a table
 

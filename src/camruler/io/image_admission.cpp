@@ -212,7 +212,7 @@ std::variant<ImageHeader, LoadError> admit_image(std::span<const uint8_t> bytes,
   auto header = read_image_header(bytes);
   if (auto* e = std::get_if<LoadError>(&header)) {
     LoadError error = *e;
-    if (error.kind == LoadErrorKind::kNotAnImage && !sniff_image_format(bytes))
+    if (error.status == LoadErrorKind::kNotAnImage && !sniff_image_format(bytes))
       error.message = "not a readable image (" + policy.formats.describe() + " expected)";
     error.message = name + ": " + error.message;
     return error;

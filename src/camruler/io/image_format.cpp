@@ -1,5 +1,7 @@
 #include "camruler/io/image_format.h"
 
+#include "camruler/core/enum_names.h"
+
 #include <string_view>
 
 namespace camruler::io {
@@ -66,6 +68,12 @@ constexpr FormatNames kNames[] = {{"JPEG", "image/jpeg"},
 
 const char* format_name(ImageFormat format) {
   return kNames[int(format)].name;
+}
+
+std::optional<ImageFormat> parse_format(std::string_view name) {
+  constexpr ImageFormat kAll[] = {ImageFormat::kJpeg, ImageFormat::kPng, ImageFormat::kWebp,
+                                  ImageFormat::kTiff, ImageFormat::kBmp};
+  return parse_by_name(name, kAll, format_name);
 }
 
 const char* mime_type(ImageFormat format) {

@@ -9,6 +9,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 
 namespace camruler::io {
 
@@ -34,7 +35,8 @@ class ImageFormatSet {
 // nullopt for any other content, including a body too short to tell.
 std::optional<ImageFormat> sniff_image_format(std::span<const uint8_t> bytes);
 
-const char* format_name(ImageFormat format);  // "JPEG"
-const char* mime_type(ImageFormat format);    // "image/jpeg"
+const char* format_name(ImageFormat format);                     // "JPEG"
+std::optional<ImageFormat> parse_format(std::string_view name);  // the inverse of format_name
+const char* mime_type(ImageFormat format);                       // "image/jpeg"
 
 }  // namespace camruler::io

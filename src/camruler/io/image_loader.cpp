@@ -34,7 +34,7 @@ std::variant<LoadedImage, LoadError> decode_jpeg_image(const std::vector<uint8_t
                                                        const ImageHeader& header, int reduction) {
   auto decoded = decode_jpeg(bytes, reduction);
   if (auto* e = std::get_if<LoadError>(&decoded))
-    return LoadError{e->kind, name + ": " + e->message};
+    return LoadError{e->status, name + ": " + e->message};
   const DecodedJpeg& jpeg = std::get<DecodedJpeg>(decoded);
   LoadedImage out;
   out.bgr = apply_exif_orientation(jpeg.bgr, jpeg.orientation);

@@ -1,16 +1,13 @@
-// Why a photo could not be read: one kind for the caller's exit code or HTTP status, and one
-// sentence for the user.
+// Why a photo could not be read: the library's one error shape (core/status.h), whose status is
+// one of kNotFound, kEmpty, kNotAnImage, kTruncated, kTooLarge (the caller's exit code or HTTP
+// status derive from it), and one sentence for the user: what was wrong and what to do.
 #pragma once
 
-#include <string>
+#include "camruler/core/status.h"
 
 namespace camruler::io {
 
-enum class LoadErrorKind { kNotFound, kEmpty, kNotAnImage, kTruncated, kTooLarge };
-
-struct LoadError {
-  LoadErrorKind kind;
-  std::string message;  // one sentence: what was wrong and what to do
-};
+using LoadErrorKind = Status;
+using LoadError = Error;
 
 }  // namespace camruler::io

@@ -1,5 +1,7 @@
 #include "camruler/io/plane_calibration_io.h"
 
+#include "camruler/io/calibration_result.h"
+
 #include "camruler/io/calibration_file.h"
 #include "camruler/io/file_hash.h"
 #include "camruler/io/file_storage_matrix.h"
@@ -144,7 +146,8 @@ std::string write_plane_calibration(const std::string& path, const plane::PlaneC
   return "";
 }
 
-std::variant<plane::PlaneCalibration, std::string> read_plane_calibration(const std::string& path) {
+static std::variant<plane::PlaneCalibration, std::string> read_plane_calibration_or_reason(
+    const std::string& path) {
   if (!std::filesystem::exists(path))
     return "the plane calibration file " + path + " does not exist";
   try {
@@ -220,7 +223,8 @@ std::variant<plane::PlaneCalibration, std::string> read_plane_calibration(const 
   }
 }
 
-std::variant<CameraIntrinsics, std::string> read_camera_intrinsics(const std::string& path) {
+static std::variant<CameraIntrinsics, std::string> read_camera_intrinsics_or_reason(
+    const std::string& path) {
   if (!std::filesystem::exists(path)) return "the intrinsics file " + path + " does not exist";
   try {
     cv::FileStorage fs;
@@ -249,6 +253,14 @@ std::variant<CameraIntrinsics, std::string> read_camera_intrinsics(const std::st
   } catch (const std::exception& e) {  // cv::Exception, or the standard library's
     return path + " could not be parsed: " + e.what();
   }
+}
+
+Result<plane::PlaneCalibration> read_plane_calibration(const std::string& path) {
+  return calibration_result(read_plane_calibration_or_reason(path), path);
+}
+
+Result<CameraIntrinsics> read_camera_intrinsics(const std::string& path) {
+  return calibration_result(read_camera_intrinsics_or_reason(path), path);
 }
 
 }  // namespace camruler::io

@@ -12,6 +12,7 @@
 // camera_matrix, distortion_coefficients, image_width, image_height), or M1/D1 of a stereo file.
 #pragma once
 
+#include "camruler/core/status.h"
 #include "camruler/plane/board_calibration.h"
 
 #include <string>
@@ -22,7 +23,7 @@ namespace camruler::io {
 // Returns an error sentence, or an empty string on success.
 std::string write_plane_calibration(const std::string& path,
                                     const plane::PlaneCalibration& calibration);
-std::variant<plane::PlaneCalibration, std::string> read_plane_calibration(const std::string& path);
+Result<plane::PlaneCalibration> read_plane_calibration(const std::string& path);
 
 // The reference to the photo at `path` for PlaneCalibration::background: the path as given, the
 // image's size as loaded (the caller has decoded it) and the hash of its bytes; or a sentence.
@@ -32,6 +33,6 @@ std::variant<plane::BackgroundReference, std::string> describe_background_file(
 // a sentence saying what changed. The image's size is the caller's to check once decoded.
 std::string verify_background_file(const plane::BackgroundReference& background);
 
-std::variant<CameraIntrinsics, std::string> read_camera_intrinsics(const std::string& path);
+Result<CameraIntrinsics> read_camera_intrinsics(const std::string& path);
 
 }  // namespace camruler::io

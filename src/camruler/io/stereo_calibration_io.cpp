@@ -1,5 +1,7 @@
 #include "camruler/io/stereo_calibration_io.h"
 
+#include "camruler/io/calibration_result.h"
+
 #include "camruler/io/calibration_file.h"
 #include "camruler/io/file_storage_matrix.h"
 
@@ -88,7 +90,7 @@ std::string write_stereo_calibration(const std::string& path, const stereo::Ster
   return {};
 }
 
-std::variant<stereo::StereoCalibration, std::string> read_stereo_calibration(
+static std::variant<stereo::StereoCalibration, std::string> read_stereo_calibration_or_reason(
     const std::string& path, const stereo::StereoCalibration* merge_into) {
   stereo::StereoCalibration c;
   if (merge_into) c = *merge_into;
@@ -156,7 +158,7 @@ std::string write_camera_calibration(const std::string& path, const stereo::Came
   return {};
 }
 
-std::variant<stereo::CameraCalibration, std::string> read_camera_calibration(
+static std::variant<stereo::CameraCalibration, std::string> read_camera_calibration_or_reason(
     const std::string& path) {
   cv::FileStorage fs;
   try {
@@ -176,6 +178,15 @@ std::variant<stereo::CameraCalibration, std::string> read_camera_calibration(
       cv::Size(int(read_double(fs, "image_width", 0)), int(read_double(fs, "image_height", 0)));
   c.rms_px = read_double(fs, "avg_reprojection_error", c.rms_px);
   return c;
+}
+
+Result<stereo::StereoCalibration> read_stereo_calibration(
+    const std::string& path, const stereo::StereoCalibration* merge_into) {
+  return calibration_result(read_stereo_calibration_or_reason(path, merge_into), path);
+}
+
+Result<stereo::CameraCalibration> read_camera_calibration(const std::string& path) {
+  return calibration_result(read_camera_calibration_or_reason(path), path);
 }
 
 }  // namespace camruler::io

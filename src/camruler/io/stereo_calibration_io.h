@@ -8,6 +8,7 @@
 // distortion_coefficients, image_width, image_height, avg_reprojection_error.
 #pragma once
 
+#include "camruler/core/status.h"
 #include "camruler/stereo/stereo_calibration.h"
 
 #include <string>
@@ -21,12 +22,11 @@ std::string write_stereo_calibration(const std::string& path,
 // Reads a file written by write_stereo_calibration or by OpenCV's stereo sample. Requires M1 D1
 // M2 D2 (unless `merge_into` already has them); R1 R2 P1 P2 Q are optional (the caller can
 // compute them). image_size is (0, 0) when the file does not say.
-std::variant<stereo::StereoCalibration, std::string> read_stereo_calibration(
+Result<stereo::StereoCalibration> read_stereo_calibration(
     const std::string& path, const stereo::StereoCalibration* merge_into = nullptr);
 
 std::string write_camera_calibration(const std::string& path,
                                      const stereo::CameraCalibration& calibration);
-std::variant<stereo::CameraCalibration, std::string> read_camera_calibration(
-    const std::string& path);
+Result<stereo::CameraCalibration> read_camera_calibration(const std::string& path);
 
 }  // namespace camruler::io

@@ -1,5 +1,7 @@
 #include "camruler/measure/measure_pipeline.h"
 
+#include "camruler/core/enum_names.h"
+
 #include "camruler/core/camera_from_homography.h"
 #include "camruler/detect/detector.h"
 #include "camruler/measure/box_object.h"
@@ -252,6 +254,12 @@ const char* object_source_name(ObjectSource source) {
   return "segmented";
 }
 
+std::optional<ObjectSource> parse_object_source(std::string_view name) {
+  constexpr ObjectSource kAll[] = {ObjectSource::kSegmented, ObjectSource::kDetector,
+                                   ObjectSource::kBox};
+  return parse_by_name(name, kAll, object_source_name);
+}
+
 void scale_option_pixels(MeasureOptions& options, double factor) {
   options.photo_px_per_px /= factor;
   options.reference.disc_at_x_px *= factor;
@@ -328,6 +336,11 @@ std::string MeasureOptions::validate() const {
 
 const char* method_name(MeasureMethod method) {
   return method == MeasureMethod::kBbox ? "bbox" : "plane";
+}
+
+std::optional<MeasureMethod> parse_method(std::string_view name) {
+  constexpr MeasureMethod kAll[] = {MeasureMethod::kPlane, MeasureMethod::kBbox};
+  return parse_by_name(name, kAll, method_name);
 }
 
 MeasureReport measure_image(const cv::Mat& bgr, const MeasureOptions& options) {

@@ -17,6 +17,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace camruler::detect {
@@ -30,6 +31,7 @@ enum class MeasureMethod {
   kBbox,   // the A4 paper: axis-aligned boxes, per-axis Rx = W/W_p, Ry = H/H_p, Eq. 1 diagonal
 };
 const char* method_name(MeasureMethod method);
+std::optional<MeasureMethod> parse_method(std::string_view name);  // the inverse of method_name
 
 struct MeasureOptions {
   ReferenceSpec reference;  // default A4
@@ -73,6 +75,8 @@ enum class ObjectSource {
   kBox,        // a box the user drew (--box)
 };
 const char* object_source_name(ObjectSource source);
+std::optional<ObjectSource> parse_object_source(
+    std::string_view name);  // the inverse of object_source_name
 
 struct ObjectMeasurement {
   int id = 0;                                 // 1-based, in reading order

@@ -5,6 +5,7 @@
 #include "camruler/io/locate_json.h"
 #include "camruler/io/plane_calibration_io.h"
 #include "camruler/plane/locate.h"
+#include "camruler/server/http_status.h"
 #include "camruler/server/upload_checks.h"
 
 #include <memory>
@@ -87,7 +88,7 @@ UploadHandler make_locate_handler(LocateServiceOptions options) {
     auto decoded = io::decode_image(std::vector<uint8_t>(upload.bytes.begin(), upload.bytes.end()),
                                     upload.name, load);
     if (auto* error = std::get_if<io::LoadError>(&decoded)) {
-      return api_error(upload_error_status(error->kind), upload_error_code(error->kind),
+      return api_error(http_status(error->status), upload_error_code(error->status),
                        error->message);
     }
     const cv::Mat& bgr = std::get<cv::Mat>(decoded);
@@ -104,7 +105,7 @@ UploadHandler make_locate_handler(LocateServiceOptions options) {
           io::decode_image(std::vector<uint8_t>(upload.background.begin(), upload.background.end()),
                            "background", load);
       if (auto* error = std::get_if<io::LoadError>(&decoded_background))
-        return api_error(upload_error_status(error->kind), upload_error_code(error->kind),
+        return api_error(http_status(error->status), upload_error_code(error->status),
                          "Background photo: " + error->message);
       background = std::get<cv::Mat>(decoded_background);
     }

@@ -6,6 +6,8 @@
 #include "camruler/io/measure_json.h"
 #include "camruler/io/measure_photo.h"
 #include "camruler/measure/box_object.h"
+#include "camruler/measure/measure_failure_status.h"
+#include "camruler/server/http_status.h"
 #include "camruler/server/upload_checks.h"
 
 #include <charconv>
@@ -168,15 +170,12 @@ UploadHandler make_measure_handler(MeasureServiceOptions options) {
     auto measured = io::measure_photo(
         std::vector<uint8_t>(upload.bytes.begin(), upload.bytes.end()), upload.name, photo);
     if (auto* error = std::get_if<io::LoadError>(&measured))
-      return api_error(upload_error_status(error->kind), upload_error_code(error->kind),
+      return api_error(http_status(error->status), upload_error_code(error->status),
                        error->message);
     const measure::MeasureReport& report = std::get<io::PhotoMeasurement>(measured).report;
     ApiReply reply{200, io::measure_report_to_json(report, request.unit, upload.name)};
     if (!report.ok()) {
-      reply.status = report.failure == measure::MeasureFailure::kInvalidOptions ||
-                             report.failure == measure::MeasureFailure::kInvalidBox
-                         ? 400
-                         : 422;
+      reply.status = http_status(measure::failure_status(report.failure));
       nlohmann::json& error = reply.body["error"];
       if (!error.is_object()) error = {{"code", "measure_failed"}, {"message", report.message}};
       error["status"] = reply.status;

@@ -1,5 +1,7 @@
 #include "camruler/server/upload_checks.h"
 
+#include "camruler/server/http_status.h"
+
 #include <cctype>
 
 namespace camruler::server {
@@ -20,17 +22,14 @@ const char* upload_error_code(io::LoadErrorKind kind) {
       return "truncated_image";
     case io::LoadErrorKind::kTooLarge:
       return "image_too_large";
-    case io::LoadErrorKind::kNotAnImage:
-    case io::LoadErrorKind::kNotFound:
+    default:
       break;
   }
   return "unsupported_media_type";
 }
 
 int upload_error_status(io::LoadErrorKind kind) {
-  if (kind == io::LoadErrorKind::kTooLarge) return 413;
-  if (kind == io::LoadErrorKind::kNotAnImage) return 415;
-  return 400;
+  return http_status(kind);
 }
 
 std::optional<std::string> sniff_image_type(std::string_view bytes, io::ImageFormatSet accepted) {
@@ -52,7 +51,7 @@ std::optional<UploadRefusal> refuse_upload(std::string_view bytes, const std::st
   auto admitted = io::admit_image(as_bytes(bytes), name, policy);
   const auto* error = std::get_if<io::LoadError>(&admitted);
   if (!error) return std::nullopt;
-  return UploadRefusal{upload_error_status(error->kind), upload_error_code(error->kind),
+  return UploadRefusal{http_status(error->status), upload_error_code(error->status),
                        error->message + "."};
 }
 

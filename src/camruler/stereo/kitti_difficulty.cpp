@@ -1,5 +1,7 @@
 #include "camruler/stereo/kitti_difficulty.h"
 
+#include "camruler/core/enum_names.h"
+
 namespace camruler::stereo {
 
 namespace {
@@ -24,6 +26,12 @@ const char* kitti_difficulty_name(KittiDifficulty level) {
       return "hard";
   }
   return "?";
+}
+
+std::optional<KittiDifficulty> parse_kitti_difficulty(std::string_view name) {
+  constexpr KittiDifficulty kAll[] = {KittiDifficulty::kEasy, KittiDifficulty::kModerate,
+                                      KittiDifficulty::kHard};
+  return parse_by_name(name, kAll, kitti_difficulty_name);
 }
 
 bool in_kitti_difficulty(double box_height_px, int occluded, double truncated,

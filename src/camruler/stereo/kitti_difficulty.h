@@ -9,11 +9,14 @@
 #pragma once
 
 #include <optional>
+#include <string_view>
 
 namespace camruler::stereo {
 
 enum class KittiDifficulty { kEasy = 0, kModerate = 1, kHard = 2 };
 const char* kitti_difficulty_name(KittiDifficulty level);
+std::optional<KittiDifficulty> parse_kitti_difficulty(
+    std::string_view name);  // the inverse of kitti_difficulty_name
 
 // Whether a labelled object (its 2D box height in pixels, the label's occluded 0-3 and truncated
 // 0-1 fields) is evaluated at this level.

@@ -3,6 +3,7 @@
 // the calibration and rectification, the matching and the distance model, smoothing.
 #pragma once
 
+#include "camruler/core/status.h"
 #include "camruler/stereo/disparity_kind.h"
 #include "camruler/stereo/distance_model.h"
 #include "camruler/stereo/ncc_matcher.h"
@@ -33,17 +34,11 @@ struct DetectorObjects {
 
 using ObjectSource = std::variant<SuppliedObjects, DetectorObjects>;
 
-enum class PipelineStatus {
-  kOk,
-  kInvalidOptions,    // the options contradict themselves or are out of range
-  kBadInput,          // the calibration does not fit the frames, or lacks the extrinsics
-  kModelUnavailable,  // the detector's model cannot be loaded
-};
-
-struct PipelineError {
-  PipelineStatus status = PipelineStatus::kOk;
-  std::string message;  // one sentence
-};
+// The library's one error shape (core/status.h): kInvalidOptions (the options contradict
+// themselves or are out of range), kBadInput (the calibration does not fit the frames, or lacks
+// the extrinsics), kModelUnavailable (the detector's model cannot be loaded).
+using PipelineStatus = Status;
+using PipelineError = Error;
 
 struct StereoPipelineOptions {
   ObjectSource objects;

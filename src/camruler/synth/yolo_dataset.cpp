@@ -1,5 +1,7 @@
 #include "camruler/synth/yolo_dataset.h"
 
+#include "camruler/core/enum_names.h"
+
 #include "camruler/synth/scene.h"
 
 #include <opencv2/imgproc.hpp>
@@ -234,6 +236,11 @@ const char* split_name(DatasetSplit split) {
       return "test";
   }
   return "train";
+}
+
+std::optional<DatasetSplit> parse_split(std::string_view name) {
+  constexpr DatasetSplit kAll[] = {DatasetSplit::kTrain, DatasetSplit::kVal, DatasetSplit::kTest};
+  return parse_by_name(name, kAll, split_name);
 }
 
 DatasetSplit split_for_index(int index) {

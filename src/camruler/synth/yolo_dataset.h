@@ -12,8 +12,10 @@
 #include <opencv2/core.hpp>
 
 #include <cstdint>
+#include <optional>
 #include <random>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace camruler::synth {
@@ -84,7 +86,8 @@ LabelledImage augment(const LabelledImage& image, const YoloAugmentOptions& opti
                       std::mt19937_64& rng);
 
 enum class DatasetSplit { kTrain, kVal, kTest };
-const char* split_name(DatasetSplit split);  // "train", "val", "test"
+const char* split_name(DatasetSplit split);                      // "train", "val", "test"
+std::optional<DatasetSplit> parse_split(std::string_view name);  // the inverse of split_name
 // The paper's 80/10/10 split, deterministic by index: in each run of ten consecutive indices,
 // eight are train, the ninth val, the tenth test.
 DatasetSplit split_for_index(int index);

@@ -1,5 +1,7 @@
 #include "camruler/track/tracker_config.h"
 
+#include "camruler/core/enum_names.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -24,6 +26,11 @@ TrackerConfig TrackerConfig::botsort() {
 
 const char* tracker_type_name(TrackerType type) {
   return type == TrackerType::kByteTrack ? "bytetrack" : "botsort";
+}
+
+std::optional<TrackerType> parse_tracker_type(std::string_view name) {
+  constexpr TrackerType kAll[] = {TrackerType::kByteTrack, TrackerType::kBotSort};
+  return parse_by_name(name, kAll, tracker_type_name);
 }
 
 std::string TrackerConfig::validate() const {

@@ -21,6 +21,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace camruler::track {
@@ -52,6 +53,8 @@ struct TrackerConfig {
 };
 
 const char* tracker_type_name(TrackerType type);
+std::optional<TrackerType> parse_tracker_type(
+    std::string_view name);  // the inverse of tracker_type_name
 
 struct TrackerConfigParse {
   std::optional<TrackerConfig> config;  // nullopt: error says why
