@@ -6,6 +6,8 @@
 
 #include "camruler/media/image_decoding.h"
 #include "camruler/media/opencv_media_loader.h"
+#include "camruler/media/png_decoder.h"
+#include "camruler/media/webp_decoder.h"
 
 #include <algorithm>
 #include <fstream>
@@ -59,12 +61,28 @@ std::variant<LoadedImage, LoadError> decode_with_plugin(const std::vector<uint8_
   return LoadedImage{image, 1, image.size(), false, ""};
 }
 
+// PNG and WebP by libpng and libwebp themselves (media/png_decoder.h, webp_decoder.h): the same
+// pixels as OpenCV's decoders, without loading OpenCV's imgcodecs.
+std::variant<LoadedImage, LoadError> decode_directly(const std::vector<uint8_t>& bytes,
+                                                     const std::string& name,
+                                                     const ImageHeader& header) {
+  const cv::Mat image =
+      header.format == ImageFormat::kPng ? media::decode_png(bytes) : media::decode_webp(bytes);
+  if (image.empty())
+    return LoadError{LoadErrorKind::kNotAnImage, name + ": not a readable " +
+                                                     format_name(header.format) +
+                                                     " image; re-save or re-export it"};
+  return LoadedImage{image, 1, image.size(), false, ""};
+}
+
 std::variant<LoadedImage, LoadError> decode_admitted(const std::vector<uint8_t>& bytes,
                                                      const std::string& name,
                                                      const LoadOptions& options) {
   auto admitted = admit_image(bytes, name, policy_of(options));
   if (auto* e = std::get_if<LoadError>(&admitted)) return *e;
   const ImageHeader& header = std::get<ImageHeader>(admitted);
+  if (header.format == ImageFormat::kPng || header.format == ImageFormat::kWebp)
+    return decode_directly(bytes, name, header);
   if (header.format != ImageFormat::kJpeg) return decode_with_plugin(bytes, name, header);
   const bool reduce =
       options.reduce_above_megapixels > 0 &&

@@ -1,8 +1,8 @@
 // Reading photos from files or memory with every check a user's mistake needs: missing, empty,
 // truncated or non-image files and images too large to process get a reason, not a crash.
 // Every path goes through admit_image (image_admission.h) first, so no pixel is allocated for an
-// image over the limit; JPEGs are then decoded by libjpeg directly (jpeg_decoder.h), the other
-// formats by OpenCV.
+// image over the limit; JPEGs are then decoded by libjpeg directly (jpeg_decoder.h), PNG and WebP
+// by libpng and libwebp (media/png_decoder.h, webp_decoder.h), TIFF and BMP by OpenCV.
 #pragma once
 
 #include "camruler/io/image_format.h"

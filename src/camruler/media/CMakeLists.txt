@@ -1,10 +1,11 @@
 # media: images and video in and out of memory without linking OpenCV's imgcodecs and videoio.
-# JPEG and PNG are encoded by libjpeg and libpng here; everything else (video, cameras, other
+# JPEG and PNG are encoded by libjpeg and libpng here, PNG and WebP decoded by libpng and libwebp
+# (JPEG decoding with its reduced sizes is io's, by libjpeg); everything else (video, cameras, other
 # formats, decoding outside io's photo path) is OpenCV's, in the plugin built below and loaded
 # on first use (opencv_media.h). Linking those two libraries into the program costs about 0.3 s
 # at every start (GStreamer, FFmpeg, GDAL, HDF5: some 230 shared libraries).
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(MEDIA_CODECS REQUIRED IMPORTED_TARGET libjpeg libpng zlib)
+pkg_check_modules(MEDIA_CODECS REQUIRED IMPORTED_TARGET libjpeg libpng libwebp zlib)
 camruler_module(media DEPS opencv_core PkgConfig::MEDIA_CODECS ${CMAKE_DL_LIBS})
 
 # The plugin: a shared object beside the programs (<build>/lib/camruler, and lib/camruler in an
