@@ -9,6 +9,11 @@
 set -euo pipefail
 layers_file=${1:?usage: scripts/check_layers.sh <build>/camruler_layers.txt [source-dir]}
 src_dir=${2:-$(cd "$(dirname "$0")/.." && pwd)}
+# A check that read no declarations would pass everything: refuse a missing or empty file.
+if [ ! -f "$layers_file" ] || [ ! -s "$layers_file" ]; then
+  echo "layer check: $layers_file is not the build's declarations file (<build>/camruler_layers.txt)" >&2
+  exit 2
+fi
 
 declare -A deps_of=()   # layer -> its declared layers
 declare -a units=()     # "folder|layer|declared..."
