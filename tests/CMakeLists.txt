@@ -7,7 +7,7 @@ include(GoogleTest)
 # tests/cli runs the camruler program and builds its inputs with synth.
 set(test_layers_cli synth)
 set(test_layers_detect synth)
-set(test_layers_eval synth)
+set(test_layers_eval synth plane)
 set(test_layers_io synth)
 set(test_layers_measure synth)
 set(test_layers_plane io synth)

@@ -1,7 +1,9 @@
 // `camruler locate IMAGE (--plane FILE | --board COLSxROWS --square MM) [--calib FILE]
-// [--model FILE] [--json FILE] [--annotate FILE]`: per object on a calibrated work plane, in
-// board millimetres, the naive centre, M-Calib's corrected centre, the pose-corrected centre and
-// the fitted cuboid (centre, size, height). See docs/WORKPLANE.md.
+// [--background EMPTY | --model FILE | --seg-model FILE] [--json FILE] [--annotate FILE]`: per
+// object on a calibrated work plane, in board millimetres, the naive centre, M-Calib's corrected
+// centre, the pose-corrected centre and the fitted cuboid (centre, size, height). The work is
+// plane::locate_photo (plane/locate_pipeline.h); this file wires the files to it. See
+// docs/WORKPLANE.md.
 #include "command.h"
 #include "exit_codes.h"
 
@@ -10,12 +12,12 @@
 #include "camruler/io/image_loader.h"
 #include "camruler/io/locate_annotation.h"
 #include "camruler/io/locate_json.h"
+#include "camruler/io/locate_text.h"
 #include "camruler/io/plane_calibration_io.h"
 #include "camruler/media/image_encoding.h"
 #include "camruler/plane/board_calibration.h"
-#include "camruler/plane/locate.h"
+#include "camruler/plane/locate_pipeline.h"
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -24,225 +26,171 @@
 namespace camruler::app {
 namespace {
 
+constexpr const char* kMe = "camruler locate: ";
+
 struct LocateArgs {
-  std::string image;
-  std::string plane_file;
-  std::string background;
-  std::string board;
+  std::string image, plane_file, background, board, calib, model, seg_model, json, annotate;
   double square_mm = 0;
-  std::string calib;
-  std::string model;
-  std::string seg_model;
   float conf = 0.25f;
-  std::string json;
-  std::string annotate;
   int k = 0;
   std::string anchor = "half";
-  bool no_cuboid = false;
-  bool keep_shadows = false;
+  bool no_cuboid = false, keep_shadows = false;
 };
 
-std::string opt(const std::optional<cv::Point2d>& p) {
-  if (!p) return "        -        ";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "(%7.2f, %7.2f)", p->x, p->y);
-  return buf;
+// The models named on the command line, loaded once.
+struct Models {
+  std::unique_ptr<detect::YoloDetector> detector;
+  std::unique_ptr<detect::YoloSegmenter> segmenter;
+  plane::FaceClasses face_classes;
+};
+
+int fail(int code, const std::string& sentence) {
+  std::cerr << kMe << sentence << "\n";
+  return code;
 }
 
-int run_locate(const LocateArgs& a) {
-  const char* me = "camruler locate: ";
-  if (a.plane_file.empty() && (a.board.empty() || a.square_mm <= 0)) {
-    std::cerr << me
-              << "give --plane FILE (from `camruler plane calibrate`) or --board COLSxROWS "
-                 "and --square MM to calibrate from this photo.\n";
-    return kExitUsage;
-  }
-  if (a.k < 0 || (a.anchor != "top" && a.anchor != "half")) {
-    std::cerr << me << "--k must be 0 (all) or more and --anchor top or half.\n";
-    return kExitUsage;
-  }
-  plane::BoardSpec board;
-  if (!a.board.empty()) {
-    char x = 0, extra = 0;
-    if (std::sscanf(a.board.c_str(), "%d%c%d%c", &board.inner_cols, &x, &board.inner_rows,
-                    &extra) != 3 ||
-        (x != 'x' && x != 'X') || a.square_mm <= 0 ||
-        !(board.square_mm = a.square_mm, board.valid())) {
-      std::cerr
-          << me
-          << "--board must look like 8x6 (inner corners) and --square be a positive size in mm.\n";
-      return kExitUsage;
-    }
-  }
-  std::optional<CameraIntrinsics> intrinsics;
-  if (!a.calib.empty()) {
-    auto read = io::read_camera_intrinsics(a.calib);
-    if (const std::string* e = read ? nullptr : &read.error().message) {
-      std::cerr << me << *e << ".\n";
-      return kExitInput;
-    }
-    intrinsics = std::get<CameraIntrinsics>(read);
-  }
-  if (!a.model.empty() && !a.seg_model.empty()) {
-    std::cerr << me << "give --model (boxes) or --seg-model (top faces and sides), not both.\n";
-    return kExitUsage;
-  }
-  std::unique_ptr<detect::YoloSegmenter> segmenter;
-  std::optional<plane::FaceClasses> face_classes;
+// Loads --model or --seg-model; an exit code other than kExitOk on failure (said on stderr).
+int load_models(const LocateArgs& a, Models& m) {
+  detect::YoloOptions yolo;
+  yolo.conf_threshold = a.conf;
+  std::string error;
   if (!a.seg_model.empty()) {
-    detect::YoloOptions yolo;
     yolo.model_path = a.seg_model;
-    yolo.conf_threshold = a.conf;
-    std::string error;
-    segmenter = detect::YoloSegmenter::create(yolo, &error);
-    if (segmenter) face_classes = plane::face_classes(segmenter->class_names(), {});
-    if (segmenter && !face_classes)
-      error = "'" + a.seg_model + "' is not a two-class top-face/sides model (its classes are " +
-              "not named top and side, and it has " +
-              std::to_string(segmenter->class_names().size()) + ")";
-    if (!segmenter || !face_classes) {
-      std::cerr << me << error << ".\n";
-      return kExitModel;
-    }
+    m.segmenter = detect::YoloSegmenter::create(yolo, &error);
+    if (!m.segmenter) return fail(kExitModel, error + ".");
+    const auto classes = plane::face_classes(m.segmenter->class_names(), {});
+    if (!classes)
+      return fail(kExitModel, "'" + a.seg_model +
+                                  "' is not a two-class top-face/sides model (its classes are "
+                                  "not named top and side, and it has " +
+                                  std::to_string(m.segmenter->class_names().size()) + ").");
+    m.face_classes = *classes;
   }
-  std::unique_ptr<detect::YoloDetector> detector;
   if (!a.model.empty()) {
-    detect::YoloOptions yolo;
     yolo.model_path = a.model;
-    yolo.conf_threshold = a.conf;
-    std::string error;
-    detector = detect::YoloDetector::create(yolo, &error);
-    if (!detector) {
-      std::cerr << me << error << ".\n";
-      return kExitModel;
-    }
+    m.detector = detect::YoloDetector::create(yolo, &error);
+    if (!m.detector) return fail(kExitModel, error + ".");
   }
-  auto loaded = io::load_image(a.image);
-  if (auto* e = std::get_if<io::LoadError>(&loaded)) {
-    std::cerr << me << e->message << "\n";
-    return kExitInput;
-  }
-  const cv::Mat& bgr = std::get<cv::Mat>(loaded);
+  return kExitOk;
+}
 
-  plane::PlaneCalibration cal;
-  if (!a.plane_file.empty()) {
-    auto read = io::read_plane_calibration(a.plane_file);
-    if (const std::string* e = read ? nullptr : &read.error().message) {
-      std::cerr << me << *e << ".\n";
-      return kExitInput;
-    }
-    cal = std::get<plane::PlaneCalibration>(read);
-    if (!a.board.empty() &&
-        (cal.board.inner_cols != board.inner_cols || cal.board.inner_rows != board.inner_rows ||
-         std::abs(cal.board.square_mm - board.square_mm) > 1e-6)) {
-      std::cerr << me << "--board/--square differ from the board in " << a.plane_file << ".\n";
-      return kExitUsage;
-    }
-    if (cal.image_size != bgr.size()) {
-      std::cerr << me << a.plane_file << " was calibrated on " << cal.image_size.width << "x"
-                << cal.image_size.height << " images, but " << a.image << " is " << bgr.cols << "x"
-                << bgr.rows << "; calibrate again at this size.\n";
-      return kExitInput;
-    }
-  } else {
+// The work plane: read from --plane (checked against --board and the photo's size) or
+// calibrated on this photo's board.
+int plane_calibration(const LocateArgs& a, const std::optional<plane::BoardSpec>& board,
+                      const std::optional<CameraIntrinsics>& intrinsics, const cv::Mat& bgr,
+                      plane::PlaneCalibration& cal) {
+  if (a.plane_file.empty()) {
     plane::BoardCalibrationOptions options;
     options.intrinsics = intrinsics;
-    const auto report = plane::calibrate_board(bgr, board, options);
-    if (!report.calibration) {
-      std::cerr
-          << me << report.reason
-          << ". Objects on the board hide it: calibrate once on the empty board with `camruler "
-             "plane calibrate` and pass --plane.\n";
-      return kExitNoReference;
-    }
+    const auto report = plane::calibrate_board(bgr, *board, options);
+    if (!report.calibration)
+      return fail(kExitNoReference,
+                  report.reason +
+                      ". Objects on the board hide it: calibrate once on the empty board with "
+                      "`camruler plane calibrate` and pass --plane.");
     cal = *report.calibration;
+    return kExitOk;
   }
+  auto read = io::read_plane_calibration(a.plane_file);
+  if (!read) return fail(exit_code_of(read.status()), read.error().message + ".");
+  cal = std::get<plane::PlaneCalibration>(read);
+  if (board &&
+      (cal.board.inner_cols != board->inner_cols || cal.board.inner_rows != board->inner_rows ||
+       std::abs(cal.board.square_mm - board->square_mm) > 1e-6))
+    return fail(kExitUsage, "--board/--square differ from the board in " + a.plane_file + ".");
+  if (cal.image_size != bgr.size())
+    return fail(kExitInput, a.plane_file + " was calibrated on " +
+                                std::to_string(cal.image_size.width) + "x" +
+                                std::to_string(cal.image_size.height) + " images, but " + a.image +
+                                " is " + std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows) +
+                                "; calibrate again at this size.");
+  return kExitOk;
+}
 
-  cv::Mat empty;
+// What finds the objects: a model, the empty cell's photo (given, or kept with the
+// calibration by `plane calibrate --keep-background`), else the board difference.
+int object_source(const LocateArgs& a, const plane::PlaneCalibration& cal, Models& m,
+                  plane::ObjectSource& source) {
+  const bool model = m.detector || m.segmenter;
   std::string background = a.background;
-  // The empty cell's photo kept with the calibration (`plane calibrate --keep-background`), when
-  // no other is given and no model finds the objects.
-  if (background.empty() && cal.background && a.model.empty() && a.seg_model.empty()) {
-    if (const std::string changed = io::verify_background_file(*cal.background); !changed.empty()) {
-      std::cerr << me << changed << "; calibrate again or give --background.\n";
-      return kExitInput;
-    }
+  if (background.empty() && cal.background && !model) {
+    if (const std::string changed = io::verify_background_file(*cal.background); !changed.empty())
+      return fail(kExitInput, changed + "; calibrate again or give --background.");
     background = cal.background->path;
   }
   if (!background.empty()) {
-    if (!a.model.empty() || !a.seg_model.empty()) {
-      std::cerr << me
-                << "--background finds the objects itself; give it without --model or "
-                   "--seg-model.\n";
-      return kExitUsage;
-    }
-    auto loaded_empty = io::load_image(background);
-    if (auto* e = std::get_if<io::LoadError>(&loaded_empty)) {
-      std::cerr << me << "background photo: " << e->message << "\n";
-      return kExitInput;
-    }
-    empty = std::get<cv::Mat>(loaded_empty);
+    if (model)
+      return fail(kExitUsage,
+                  "--background finds the objects itself; give it without --model or --seg-model.");
+    auto loaded = io::load_image(background);
+    if (auto* e = std::get_if<io::LoadError>(&loaded))
+      return fail(kExitInput, "background photo: " + e->message);
+    source = plane::BackgroundSource{std::get<cv::Mat>(loaded)};
+  } else if (m.segmenter) {
+    source = plane::SegmentationSource{m.segmenter.get(), m.face_classes, {}};
+  } else if (m.detector) {
+    source = plane::DetectorSource{m.detector.get(), nullptr};
   }
+  return kExitOk;
+}
 
-  plane::LocateOptions options;
-  options.k = a.k;
-  options.anchor = a.anchor == "top" ? plane::CorrectionAnchor::kTopFace
-                                     : plane::CorrectionAnchor::kSilhouetteHalf;
-  options.fit_cuboid = !a.no_cuboid;
-  options.finding.remove_shadows = !a.keep_shadows;
-  std::vector<detect::Detection> detections;
-  if (detector) detections = detector->detect(bgr);
-  plane::ModelFacesReport faces;
-  if (segmenter) faces = plane::pair_faces(segmenter->segment(bgr), *face_classes, {});
-  const plane::LocateReport report =
-      !empty.empty() ? plane::locate_objects_against_background(cal, bgr, empty, options)
-                     : plane::locate_objects(cal, bgr, options, detector ? &detections : nullptr,
-                                             segmenter ? &faces.objects : nullptr);
-  if (!report.ok()) {
-    std::cerr << me << report.reason << ".\n";
-    return kExitInput;
-  }
-  if (!report.note.empty()) std::printf("note: %s\n", report.note.c_str());
-  std::printf("%zu object(s) (%s); plane mm, origin %s; pose %s; %.0f ms\n", report.objects.size(),
-              report.object_finder.c_str(), plane::origin_corner_name(cal.origin),
-              !report.pose_known                  ? "unknown"
-              : report.pose_from_given_intrinsics ? "from given intrinsics"
-                                                  : "estimated",
-              report.timings.total_ms);
-  // "corrected" is M-Calib's corrected centre (from the pose and the edges' height when the pose
-  // is known); "uniform V_ul" the paper's literal uniform image shift, beside it.
-  std::printf("%-3s %-19s %-19s %-19s %-19s %s\n", "id", "naive", "corrected", "uniform V_ul",
-              "cuboid", "cuboid L x W x H mm");
-  for (const plane::LocatedObject& o : report.objects) {
-    char dims[64] = "-";
-    if (o.cuboid)
-      std::snprintf(dims, sizeof dims, "%.1f x %.1f x %.1f", o.cuboid->length_mm,
-                    o.cuboid->width_mm, o.cuboid->height_mm);
-    std::printf("%-3d %s %s %s %s %s%s\n", o.id, opt(o.naive_center_mm).c_str(),
-                opt(o.corrected_center_mm).c_str(), opt(o.uniform_shift_center_mm).c_str(),
-                opt(o.cuboid ? std::optional<cv::Point2d>(o.cuboid->center_in_plane) : std::nullopt)
-                    .c_str(),
-                dims, o.reliable ? "" : "  (unreliable)");
-    for (const std::string& w : o.warnings) std::printf("    note: %s\n", w.c_str());
-  }
+int write_outputs(const LocateArgs& a, const cv::Mat& bgr, const plane::PlaneCalibration& cal,
+                  const plane::LocateReport& report) {
   if (!a.json.empty()) {
     std::ofstream f(a.json);
     f << io::locate_report_to_json(report, cal, std::filesystem::path(a.image).filename().string())
              .dump(2)
       << "\n";
-    if (!f) {
-      std::cerr << me << "cannot write " << a.json << ".\n";
-      return kExitOutput;
-    }
+    if (!f) return fail(kExitOutput, "cannot write " + a.json + ".");
   }
-  if (!a.annotate.empty() &&
-      !media::write_image(a.annotate, io::annotate_locate(bgr, cal, report))) {
-    std::cerr << me << "cannot write " << a.annotate << ".\n";
-    return kExitOutput;
+  if (!a.annotate.empty() && !media::write_image(a.annotate, io::annotate_locate(bgr, cal, report)))
+    return fail(kExitOutput, "cannot write " + a.annotate + ".");
+  return kExitOk;
+}
+
+int run_locate(const LocateArgs& a) {
+  if (a.plane_file.empty() && (a.board.empty() || a.square_mm <= 0))
+    return fail(kExitUsage,
+                "give --plane FILE (from `camruler plane calibrate`) or --board COLSxROWS and "
+                "--square MM to calibrate from this photo.");
+  plane::LocateOptions options;
+  options.k = a.k;
+  const auto anchor = plane::parse_correction_anchor(a.anchor);
+  if (!anchor || !plane::locate_options_problem(options).empty())
+    return fail(kExitUsage, "--k must be 0 (all) or more and --anchor top or half.");
+  options.anchor = *anchor;
+  options.fit_cuboid = !a.no_cuboid;
+  options.finding.remove_shadows = !a.keep_shadows;
+  std::optional<plane::BoardSpec> board;
+  if (!a.board.empty() && !(board = plane::parse_board_spec(a.board, a.square_mm)))
+    return fail(
+        kExitUsage,
+        "--board must look like 8x6 (inner corners) and --square be a positive size in mm.");
+  std::optional<CameraIntrinsics> intrinsics;
+  if (!a.calib.empty()) {
+    auto read = io::read_camera_intrinsics(a.calib);
+    if (!read) return fail(exit_code_of(read.status()), read.error().message + ".");
+    intrinsics = std::get<CameraIntrinsics>(read);
   }
-  bool all_reliable = true;
-  for (const auto& o : report.objects) all_reliable = all_reliable && o.reliable;
-  return all_reliable ? kExitOk : kExitPartial;
+  if (!a.model.empty() && !a.seg_model.empty())
+    return fail(kExitUsage, "give --model (boxes) or --seg-model (top faces and sides), not both.");
+  Models models;
+  if (int code = load_models(a, models); code != kExitOk) return code;
+  auto loaded = io::load_image(a.image);
+  if (auto* e = std::get_if<io::LoadError>(&loaded)) return fail(kExitInput, e->message);
+  const cv::Mat& bgr = std::get<cv::Mat>(loaded);
+  plane::PlaneCalibration cal;
+  if (int code = plane_calibration(a, board, intrinsics, bgr, cal); code != kExitOk) return code;
+  plane::ObjectSource source;
+  if (int code = object_source(a, cal, models, source); code != kExitOk) return code;
+
+  const plane::LocateReport report = plane::locate_photo(cal, bgr, source, options);
+  if (!report.ok()) return fail(kExitInput, report.reason + ".");
+  std::cout << io::locate_report_text(report, cal) << std::flush;
+  if (int code = write_outputs(a, bgr, cal, report); code != kExitOk) return code;
+  for (const auto& o : report.objects)
+    if (!o.reliable) return kExitPartial;
+  return kExitOk;
 }
 
 RunFn setup_locate(CLI::App& sub) {

@@ -1,4 +1,5 @@
 #include "camruler/plane/locate.h"
+#include "calibrated_scene.h"
 #include "camruler/io/locate_json.h"
 #include "camruler/io/plane_calibration_io.h"
 #include "camruler/synth/workplane_scene.h"
@@ -11,32 +12,6 @@
 
 namespace camruler::plane {
 namespace {
-
-struct Calibrated {
-  synth::WorkplaneSceneSpec spec;
-  synth::WorkplaneScene empty, scene;
-  PlaneCalibration cal;
-};
-
-// Renders the scene with and without its boxes and calibrates the plane on the empty one.
-Calibrated calibrated_scene(synth::WorkplaneSceneSpec spec, bool give_intrinsics) {
-  Calibrated c;
-  c.spec = std::move(spec);
-  c.empty = synth::render_workplane(c.spec, false);
-  c.scene = synth::render_workplane(c.spec, true);
-  BoardCalibrationOptions options;
-  if (give_intrinsics)
-    options.intrinsics = CameraIntrinsics{c.empty.intrinsics, {}, c.empty.bgr.size()};
-  const BoardSpec board{c.spec.board_squares_x - 1, c.spec.board_squares_y - 1, c.spec.square_mm};
-  auto report = calibrate_board(c.empty.bgr, board, options);
-  EXPECT_TRUE(report.calibration) << report.reason;
-  if (report.calibration) c.cal = *report.calibration;
-  return c;
-}
-
-Calibrated make(uint64_t seed, bool give_intrinsics, synth::RandomWorkplaneOptions o = {}) {
-  return calibrated_scene(synth::random_workplane_scene(o, seed), give_intrinsics);
-}
 
 cv::Point2d truth_in_plane(const Calibrated& c, const cv::Point2d& world) {
   const BoardSpec board{c.spec.board_squares_x - 1, c.spec.board_squares_y - 1, c.spec.square_mm};

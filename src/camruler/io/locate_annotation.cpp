@@ -1,5 +1,6 @@
 #include "camruler/io/locate_annotation.h"
 
+#include "camruler/media/image_encoding.h"
 #include "camruler/plane/cuboid_fit.h"
 
 #include <opencv2/imgproc.hpp>
@@ -97,6 +98,22 @@ cv::Mat annotate_locate(const cv::Mat& bgr, const plane::PlaneCalibration& cal,
                 cv::FONT_HERSHEY_SIMPLEX, 0.55 * thick, {255, 255, 255}, thick, cv::LINE_AA);
   }
   return out;
+}
+
+bool write_locate_dump(const std::string& dir, const std::string& name, const cv::Mat& scene_bgr,
+                       const cv::Mat& empty_bgr, const plane::PlaneCalibration& calibration,
+                       const plane::LocateReport& report) {
+  bool ok = media::write_image(dir + "/scene_" + name + ".png", scene_bgr);
+  ok = media::write_image(dir + "/empty_" + name + ".png", empty_bgr) && ok;
+  const cv::Mat annotated = annotate_locate(scene_bgr, calibration, report);
+  ok = media::write_image(dir + "/annotated_" + name + ".png", annotated) && ok;
+  const cv::Rect whole(0, 0, scene_bgr.cols, scene_bgr.rows);
+  for (const auto& ob : report.objects)
+    ok = media::write_image(
+             dir + "/object_" + name + "_" + std::to_string(ob.id) + ".png",
+             annotated((ob.box_in_image + cv::Size(40, 40) - cv::Point(20, 20)) & whole)) &&
+         ok;
+  return ok;
 }
 
 }  // namespace camruler::io

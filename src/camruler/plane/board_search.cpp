@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
 namespace camruler::plane {
 
@@ -28,6 +29,18 @@ std::optional<BoardFinder> parse_board_finder(const std::string& name) {
     if (name == board_finder_name(f)) return f;
   }
   return std::nullopt;
+}
+
+std::optional<BoardSpec> parse_board_spec(const std::string& cols_x_rows, double square_mm) {
+  BoardSpec board;
+  char x = 0, extra = 0;
+  if (std::sscanf(cols_x_rows.c_str(), "%d%c%d%c", &board.inner_cols, &x, &board.inner_rows,
+                  &extra) != 3 ||
+      (x != 'x' && x != 'X'))
+    return std::nullopt;
+  board.square_mm = square_mm;
+  if (!board.valid()) return std::nullopt;
+  return board;
 }
 
 namespace {

@@ -20,6 +20,9 @@ enum class BoardFinder {
   kOpenCvClassic,  // cv::findChessboardCorners + cv::cornerSubPix
   kHough,          // the paper's procedure: Canny, Hough lines, line intersections
 };
+// "8x6" (or "8X6": inner corners) and the square's size; nullopt unless both make a valid board.
+std::optional<BoardSpec> parse_board_spec(const std::string& cols_x_rows, double square_mm);
+
 const char* board_finder_name(BoardFinder finder);  // "sb", "classic", "hough"
 std::optional<BoardFinder> parse_board_finder(const std::string& name);
 

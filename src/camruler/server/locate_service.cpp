@@ -4,7 +4,7 @@
 #include "camruler/io/image_loader.h"
 #include "camruler/io/locate_json.h"
 #include "camruler/io/plane_calibration_io.h"
-#include "camruler/plane/locate.h"
+#include "camruler/plane/locate_pipeline.h"
 #include "camruler/server/http_status.h"
 #include "camruler/server/upload_checks.h"
 
@@ -49,16 +49,14 @@ UploadHandler make_locate_handler(LocateServiceOptions options) {
         } catch (const std::exception&) {
           k = -1;
         }
-        if (k < 0 || k > 10000)
-          return bad_field(key, "must be a whole number from 0 (all of E_l) to 10000.");
         locate.k = k;
+        if (!plane::locate_options_problem(locate).empty())
+          return bad_field(key, "must be a whole number from 0 (all of E_l) to " +
+                                    std::to_string(plane::kMaxCandidateCount) + ".");
       } else if (key == "anchor") {
-        if (value == "top")
-          locate.anchor = plane::CorrectionAnchor::kTopFace;
-        else if (value == "half")
-          locate.anchor = plane::CorrectionAnchor::kSilhouetteHalf;
-        else
-          return bad_field(key, "must be top or half.");
+        const auto anchor = plane::parse_correction_anchor(value);
+        if (!anchor) return bad_field(key, "must be top or half.");
+        locate.anchor = *anchor;
       } else if (key == "cuboid") {
         if (value != "true" && value != "false") return bad_field(key, "must be true or false.");
         locate.fit_cuboid = value == "true";
@@ -116,24 +114,19 @@ UploadHandler make_locate_handler(LocateServiceOptions options) {
                              "'background', or calibrate with --keep-background."
                            : "The background photo kept with the calibration is unusable: " +
                                  background_error + ".");
-    if (finder != "board" && !background.empty()) {
-      const plane::LocateReport report =
-          plane::locate_objects_against_background(o.calibration, bgr, background, locate);
-      if (!report.ok()) return api_error(422, "locate_failed", report.reason);
-      return {200, io::locate_report_to_json(report, o.calibration, upload.name)};
-    }
-    std::vector<detect::Detection> detections;
-    if (use_detector) {
-      std::lock_guard lock(*detector_mutex);
-      detections = o.detector->detect(bgr);
-    }
-    const plane::LocateReport report =
-        plane::locate_objects(o.calibration, bgr, locate, use_detector ? &detections : nullptr);
+    const bool against_background = finder != "board" && !background.empty();
+    plane::ObjectSource source;
+    if (against_background)
+      source = plane::BackgroundSource{background};
+    else if (use_detector)
+      source = plane::DetectorSource{o.detector, detector_mutex.get()};
+    const plane::LocateReport report = plane::locate_photo(o.calibration, bgr, source, locate);
     if (!report.ok()) {
       ApiReply reply = api_error(422, "locate_failed", report.reason);
-      reply.body["error"]["hint"] =
-          "Take the photo with the calibrated camera in the same place, the board in view and "
-          "the objects on it.";
+      if (!against_background)
+        reply.body["error"]["hint"] =
+            "Take the photo with the calibrated camera in the same place, the board in view and "
+            "the objects on it.";
       return reply;
     }
     return {200, io::locate_report_to_json(report, o.calibration, upload.name)};

@@ -312,4 +312,22 @@ WorkplaneSceneSpec random_workplane_scene(const RandomWorkplaneOptions& o, uint6
   return spec;
 }
 
+cv::Mat render_empty_under_other_light(const WorkplaneSceneSpec& spec, uint64_t seed) {
+  std::mt19937_64 rng(seed * 31 + 7);
+  auto uni = [&](double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
+  WorkplaneSceneSpec other = spec;
+  other.light_gradient = uni(-0.25, 0.25);
+  other.ambient = std::clamp(spec.ambient * uni(0.8, 1.2), 0.3, 0.8);
+  other.seed = seed + 1000003;  // its own sensor noise
+  cv::Mat bgr = render_workplane(other, false).bgr;
+  const double exposure = uni(0.75, 1.25);
+  std::vector<cv::Mat> channels;
+  cv::split(bgr, channels);
+  for (cv::Mat& c : channels) c.convertTo(c, CV_8U, exposure * uni(0.92, 1.08), uni(-4, 4));
+  cv::merge(channels, bgr);
+  return bgr;
+}
+
 }  // namespace camruler::synth

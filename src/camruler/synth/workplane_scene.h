@@ -101,6 +101,11 @@ struct RandomWorkplaneOptions {
 // apart and inside the board's image (or the image).
 WorkplaneSceneSpec random_workplane_scene(const RandomWorkplaneOptions& options, uint64_t seed);
 
+// The empty cell (no boxes) rendered under other light than `spec`: another gradient and ambient
+// share, its own sensor noise, then another exposure and white balance (a lamp, daylight, auto
+// exposure), all drawn from `seed`.
+cv::Mat render_empty_under_other_light(const WorkplaneSceneSpec& spec, uint64_t seed);
+
 // The eight corners of a box (bottom 0..3 then top 4..7, counter-clockwise seen from above).
 std::array<cv::Point3d, 8> box_corners_in_board(const WorkplaneBox& box);
 
