@@ -2,8 +2,6 @@
 
 #include "camruler/core/enum_names.h"
 
-#include "camruler/core/enum_names.h"
-
 #include "camruler/solid/convex_silhouette.h"
 #include "camruler/solid/cuboid_fit.h"
 #include "camruler/solid/cylinder_fit.h"
@@ -30,12 +28,6 @@ const char* solid_shape_name(SolidShape shape) {
       return "other";
   }
   return "other";
-}
-
-std::optional<SolidShape> parse_solid_shape(std::string_view name) {
-  constexpr SolidShape kAll[] = {SolidShape::kBox, SolidShape::kStandingCylinder,
-                                 SolidShape::kLyingCylinder, SolidShape::kOther};
-  return parse_by_name(name, kAll, solid_shape_name);
 }
 
 std::optional<SolidShape> parse_solid_shape(std::string_view name) {

@@ -27,8 +27,6 @@ enum class SolidShape { kBox, kStandingCylinder, kLyingCylinder, kOther };
 const char* solid_shape_name(SolidShape shape);
 std::optional<SolidShape> parse_solid_shape(
     std::string_view name);  // the inverse of solid_shape_name
-std::optional<SolidShape> parse_solid_shape(
-    std::string_view name);  // the inverse of solid_shape_name
 
 struct SolidMeasurement {
   SolidShape shape = SolidShape::kOther;
