@@ -22,6 +22,7 @@
 #include "camruler/io/pfm_image.h"
 #include "camruler/media/image_decoding.h"
 #include "camruler/stereo/box_occlusion.h"
+#include "camruler/stereo/object_extent.h"
 
 #include <opencv2/imgproc.hpp>
 
@@ -82,7 +83,11 @@ int eval_kitti(const std::string& dir, const stereo::MatchOptions& match, bool o
     const std::vector<stereo::StereoMatch> matches =
         occlusion ? stereo::match_boxes_in_right(*left, *right, boxes, match)
                   : match_each(*left, *right, boxes, match);
-    for (auto& row : eval::score_kitti_frame(*truth, matches, &without_truth))
+    const auto extents = stereo::measure_object_extents(
+        *left, *right, boxes, matches,
+        stereo::DistanceModel::pinhole(truth->focal_px(), truth->baseline_m() * 1000),
+        {truth->p2(0, 2), truth->p2(1, 2)});
+    for (auto& row : eval::score_kitti_frame(*truth, matches, &without_truth, extents))
       rows.push_back(std::move(row));
   }
   std::cout << "KITTI (" << dir << "): " << frames.size() << " frames, " << rows.size()

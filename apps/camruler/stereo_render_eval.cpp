@@ -6,6 +6,7 @@
 #include "camruler/eval/stereo_render_score.h"
 #include "camruler/stereo/box_occlusion.h"
 #include "camruler/stereo/distance_model.h"
+#include "camruler/stereo/object_extent.h"
 
 #include <nlohmann/json.hpp>
 
@@ -27,6 +28,7 @@ struct RenderScene {
   std::string name;
   fs::path left, right;
   double focal_px = 0, baseline_mm = 0;
+  cv::Point2d principal_px;
   std::vector<eval::RenderObjectTruth> objects;
 };
 
@@ -38,7 +40,15 @@ cv::Rect2d corner_box(const nlohmann::json& bbox) {
   return {x0 + 0.5, y0 + 0.5, std::max(0.0, x1 - x0), std::max(0.0, y1 - y0)};
 }
 
-eval::RenderObjectTruth read_object(const nlohmann::json& o) {
+// The world-to-camera rotation of camera_left (R), row by row.
+cv::Matx33d rotation_of(const nlohmann::json& r) {
+  cv::Matx33d m;
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k) m(i, k) = r.at(i).at(k).get<double>();
+  return m;
+}
+
+eval::RenderObjectTruth read_object(const nlohmann::json& o, const cv::Matx33d& camera_from_world) {
   eval::RenderObjectTruth r;
   r.id = o.value("id", -1);
   r.label = o.value("label", std::string("object"));
@@ -49,6 +59,14 @@ eval::RenderObjectTruth read_object(const nlohmann::json& o) {
   r.width_mm = face.at("width_mm").get<double>();
   r.height_mm = face.at("height_mm").get<double>();
   r.size_scored = eval::render_size_scored(r.shape, face.value("cos_angle_to_left_camera", 0.0));
+  if (o.contains("dims_mm") && o.contains("pose")) {  // the whole object's, for its 3D box
+    const nlohmann::json& dims = o.at("dims_mm");
+    r.box_truth.length_mm = dims.at("length").get<double>();
+    r.box_truth.width_mm = dims.at("width").get<double>();
+    r.box_truth.height_mm = dims.at("height").get<double>();
+    const double yaw = o.at("pose").value("yaw_deg", 0.0) * CV_PI / 180;
+    r.box_truth.length_axis = camera_from_world * cv::Vec3d(std::cos(yaw), std::sin(yaw), 0);
+  }
   return r;
 }
 
@@ -81,7 +99,11 @@ std::optional<RenderScene> read_scene(const fs::path& json_path, std::string* wh
     s.right = json_path.parent_path() / j.at("image_right").get<std::string>();
     s.focal_px = rig.at("K").at(0).at(0).get<double>();
     s.baseline_mm = rig.at("baseline_mm").get<double>();
-    for (const nlohmann::json& o : j.at("objects")) s.objects.push_back(read_object(o));
+    s.principal_px = {rig.at("K").at(0).at(2).get<double>(), rig.at("K").at(1).at(2).get<double>()};
+    const cv::Matx33d camera_from_world =
+        j.contains("camera_left") ? rotation_of(j.at("camera_left").at("R")) : cv::Matx33d::eye();
+    for (const nlohmann::json& o : j.at("objects"))
+      s.objects.push_back(read_object(o, camera_from_world));
     return s;
   } catch (const nlohmann::json::exception& e) {
     *why = std::string("a field is missing or of the wrong type (") + e.what() + ")";
@@ -117,9 +139,10 @@ int eval_stereo_renders(const std::string& dir, const stereo::MatchOptions& matc
     std::vector<cv::Rect2d> boxes;
     for (const eval::RenderObjectTruth& o : scene->objects) boxes.push_back(o.box);
     const auto model = stereo::DistanceModel::pinhole(scene->focal_px, scene->baseline_mm);
-    for (auto& row :
-         eval::score_render_scene(scene->name, scene->objects,
-                                  stereo::match_boxes_in_right(*lg, *rg, boxes, match), model))
+    const auto matches = stereo::match_boxes_in_right(*lg, *rg, boxes, match);
+    const auto extents =
+        stereo::measure_object_extents(*lg, *rg, boxes, matches, model, scene->principal_px);
+    for (auto& row : eval::score_render_scene(scene->name, scene->objects, matches, model, extents))
       rows.push_back(std::move(row));
   }
   if (scenes == 0) {

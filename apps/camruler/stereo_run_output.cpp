@@ -18,6 +18,28 @@ nlohmann::json box_json(const cv::Rect2d& b) {
   return {rounded(b.x, 100), rounded(b.y, 100), rounded(b.width, 100), rounded(b.height, 100)};
 }
 
+// The 3D box fitted to the object's points (docs/STEREO.md, box3d), or why there is none.
+nlohmann::json box3d_json(const stereo::ObjectExtent& e) {
+  nlohmann::json j;
+  j["points"] = e.points;
+  if (!e.box) {
+    j["reason"] = e.reason;
+    return j;
+  }
+  const stereo::FittedBox3d& b = *e.box;
+  j["center_mm"] = {rounded(b.center_mm[0], 10), rounded(b.center_mm[1], 10),
+                    rounded(b.center_mm[2], 10)};
+  j["yaw_deg"] = rounded(b.yaw_deg, 10);
+  j["width_mm"] = rounded(b.width_mm, 10);
+  j["height_mm"] = rounded(b.height_mm, 10);
+  j["depth_mm"] = rounded(b.depth_mm, 10);
+  j["depth_observed"] = b.depth_observed;
+  j["height_from_ground"] = b.height_from_ground;
+  j["up"] = {rounded(b.up[0], 1000), rounded(b.up[1], 1000), rounded(b.up[2], 1000)};
+  if (e.surface_distance_mm) j["surface_distance_mm"] = rounded(*e.surface_distance_mm, 10);
+  return j;
+}
+
 nlohmann::json object_json(const stereo::StereoObject& obj) {
   nlohmann::json j;
   j["id"] = obj.id;
@@ -43,6 +65,7 @@ nlohmann::json object_json(const stereo::StereoObject& obj) {
   j["distance_mm"] = rounded(obj.estimate->distance_mm, 10);
   j["width_mm"] = rounded(obj.estimate->width_mm, 10);
   j["height_mm"] = rounded(obj.estimate->height_mm, 10);
+  if (obj.extent) j["box3d"] = box3d_json(*obj.extent);
   if (obj.smoothed) {
     j["distance_smoothed_mm"] = rounded(obj.smoothed->distance_mm, 10);
     j["width_smoothed_mm"] = rounded(obj.smoothed->width_mm, 10);
@@ -65,6 +88,18 @@ std::string label(const stereo::StereoObject& obj) {
   return text;
 }
 
+// The fitted 3D box's edges: bottom and top faces and the four uprights.
+void draw_box3d(cv::Mat& canvas, const std::vector<cv::Point2d>& corners) {
+  if (corners.size() != 8) return;
+  const cv::Scalar color(255, 160, 0);
+  for (int k = 0; k < 4; ++k) {
+    for (int face : {0, 4})
+      cv::line(canvas, corners[size_t(face + k)], corners[size_t(face + (k + 1) % 4)], color, 1,
+               cv::LINE_AA);
+    cv::line(canvas, corners[size_t(k)], corners[size_t(k + 4)], color, 1, cv::LINE_AA);
+  }
+}
+
 }  // namespace
 
 nlohmann::json stereo_frame_json(const stereo::StereoFrame& frame) {
@@ -85,7 +120,8 @@ nlohmann::json stereo_summary_json(long frames, double wall_ms, long objects_mat
   summary["objects_unmatched"] = objects_unmatched;
   const std::pair<const char*, double> stages[] = {
       {"capture", capture_ms},   {"rectify", total.rectify_ms}, {"detect", total.detect_ms},
-      {"track", total.track_ms}, {"match", total.match_ms},     {"model", total.model_ms}};
+      {"track", total.track_ms}, {"match", total.match_ms},     {"model", total.model_ms},
+      {"box3d", total.extent_ms}};
   for (const auto& [stage, ms] : stages)
     summary["latency_ms"][stage] = frames ? rounded(ms / double(frames), 100) : 0;
   return nlohmann::json{{"summary", summary}};
@@ -97,6 +133,7 @@ cv::Mat annotated_left(const stereo::StereoFrame& frame) {
     const cv::Scalar color = obj.match.matched ? cv::Scalar(0, 200, 0) : cv::Scalar(0, 0, 230);
     const cv::Rect2d& box = obj.detection.box_in_image;
     cv::rectangle(canvas, box, color, 2);
+    if (obj.extent) draw_box3d(canvas, obj.extent->corners_px);
     const cv::Point at(int(box.x), std::max(12, int(box.y) - 4));
     cv::putText(canvas, label(obj), at, cv::FONT_HERSHEY_SIMPLEX, 0.5, color, 1, cv::LINE_AA);
   }

@@ -28,11 +28,59 @@ double accuracy(const KittiObjectScore& r) {
   return stereo::accuracy_percent(r.estimate_m, r.truth_m);
 }
 
+// The fitted box beside the row: W x H x D (m), yaw, points, g when its bottom is the ground,
+// the points' median depth, and the label's w x h x l.
+std::string extent_columns(const KittiObjectScore& r) {
+  if (!r.extent) return "";
+  if (!r.extent->box) return "  3D: " + r.extent->reason;
+  const stereo::FittedBox3d& b = *r.extent->box;
+  const Box3dAccuracy a = score_box3d(b, r.box_truth);
+  return formatted(
+      "  3D %.2fx%.2fx%.2f%s yaw %.0f pts %d%s Zp %.2f (label %.2fx%.2fx%.2f; w %.0f%% h "
+      "%.0f%% l %.0f%%)",
+      b.width_mm / 1000, b.height_mm / 1000, b.depth_mm / 1000, b.depth_observed ? "" : "?",
+      b.yaw_deg, b.points, b.height_from_ground ? " g" : "", *r.extent->surface_distance_mm / 1000,
+      r.box_truth.width_mm / 1000, r.box_truth.height_mm / 1000, r.box_truth.length_mm / 1000,
+      a.width, a.height, a.length.value_or(NAN));
+}
+
+// The figures of the 3D extent from the disparity inside each box: the distance from the
+// object's points beside the match's, and the fitted boxes' sides against the labels.
+std::string kitti_extent_text(const std::vector<KittiObjectScore>& rows) {
+  std::vector<double> by_points, by_match, height_2d;
+  std::map<std::string, std::vector<Box3dAccuracy>> boxes;
+  int without_box = 0, matched = 0;
+  for (const KittiObjectScore& r : rows) {
+    if (!r.matched) continue;
+    ++matched;
+    if (!r.extent || !r.extent->box) {
+      ++without_box;
+      continue;
+    }
+    by_points.push_back(stereo::accuracy_percent(*r.extent->surface_distance_mm / 1000, r.truth_m));
+    by_match.push_back(accuracy(r));
+    boxes[r.type].push_back(score_box3d(*r.extent->box, r.box_truth));
+    if (r.type == "Car")
+      height_2d.push_back(
+          stereo::accuracy_percent(r.box_times_z_height_m * 1000, r.box_truth.height_mm));
+  }
+  if (matched == 0 || by_points.empty()) return "";
+  std::string text = "\n3D extent from the disparity inside the box (" +
+                     std::to_string(by_points.size()) + " of " + std::to_string(matched) +
+                     " matched objects with a fitted box, " + std::to_string(without_box) +
+                     " without)\n";
+  text += "distance     points' median depth " + fixed_decimals(mean_of(by_points), 2) +
+          "%, the match's " + fixed_decimals(mean_of(by_match), 2) + "% on the same objects\n";
+  for (const auto& [type, v] : boxes) text += box3d_summary_line(type, v);
+  text += "Car height from box x Z / f: " + fixed_decimals(mean_of(height_2d), 2) + "%\n";
+  return text;
+}
+
 }  // namespace
 
-std::vector<KittiObjectScore> score_kitti_frame(const KittiFrameTruth& truth,
-                                                const std::vector<stereo::StereoMatch>& matches,
-                                                int* without_truth) {
+std::vector<KittiObjectScore> score_kitti_frame(
+    const KittiFrameTruth& truth, const std::vector<stereo::StereoMatch>& matches,
+    int* without_truth, const std::vector<std::optional<stereo::ObjectExtent>>& extents) {
   std::vector<stereo::UprightBox> boxes;
   for (const KittiObjectTruth& o : truth.objects) boxes.push_back(o.box_in_camera);
   const double f = truth.focal_px();
@@ -65,11 +113,17 @@ std::vector<KittiObjectScore> score_kitti_frame(const KittiFrameTruth& truth,
       row.disparity = m.disparity_px;
       if (auto e = model.estimate(m.disparity_px, o.box_in_left.width, o.box_in_left.height)) {
         row.estimate_m = e->distance_mm / 1000;
+        row.box_times_z_height_m = e->height_mm / 1000;
       } else {
         row.matched = false;
         row.reason = "the model has no distance for this disparity";
       }
     }
+    const stereo::UprightBox& b = o.box_in_camera;
+    // KITTI's rotation_y turns the length from the camera's x axis about its y (down) axis.
+    row.box_truth = {b.length * 1000, b.width * 1000, b.height * 1000,
+                     cv::Vec3d(std::cos(b.yaw), 0, -std::sin(b.yaw))};
+    if (row.matched && i < extents.size()) row.extent = extents[i];
     rows.push_back(row);
   }
   return rows;
@@ -87,7 +141,7 @@ std::string kitti_per_object_text(const std::vector<KittiObjectScore>& rows) {
     if (r.matched)
       text +=
           formatted("%10.2f %9.2f %5.2f %6.1f", r.estimate_m, r.disparity, r.score, accuracy(r)) +
-          (r.matched_by == "patches" ? "" : "  by " + r.matched_by) + "\n";
+          (r.matched_by == "patches" ? "" : "  by " + r.matched_by) + extent_columns(r) + "\n";
     else
       text += "unmatched: " + r.reason + "\n";
   }
@@ -137,7 +191,7 @@ std::string kitti_summary_text(const std::vector<KittiObjectScore>& rows) {
             "; " + std::to_string(missed) + " unmatched)\n";
   }
   text += "unmatched    " + std::to_string(unmatched) + " (reported, not measured)\n";
-  return text;
+  return text + kitti_extent_text(rows);
 }
 
 }  // namespace camruler::eval

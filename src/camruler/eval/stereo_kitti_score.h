@@ -5,11 +5,14 @@
 // largely hidden, and at KITTI's easy / moderate / hard levels (stereo/kitti_difficulty.h).
 #pragma once
 
+#include "camruler/eval/stereo_box3d_score.h"
 #include "camruler/stereo/ncc_matcher.h"
+#include "camruler/stereo/object_extent.h"
 #include "camruler/stereo/visible_surface.h"
 
 #include <opencv2/core.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,14 +44,18 @@ struct KittiObjectScore {
   bool truth_hidden = false;          // no ray sees the box first: the truth is its hidden surface
   bool matched = false;
   std::string reason, matched_by;
+  // The 3D extent from the disparity inside the box (stereo/object_extent.h), when measured.
+  std::optional<stereo::ObjectExtent> extent;
+  Box3dTruth box_truth;             // the labelled h, w, l (mm) and length axis
+  double box_times_z_height_m = 0;  // the plain 2D box height x Z / f, beside the fitted one
 };
 
 // The objects of one frame with their matches (same order), measured with the pinhole model of
 // the frame's f and baseline. Objects that no ray reaches have no truth: counted in
-// *without_truth, not scored.
-std::vector<KittiObjectScore> score_kitti_frame(const KittiFrameTruth& truth,
-                                                const std::vector<stereo::StereoMatch>& matches,
-                                                int* without_truth);
+// *without_truth, not scored. extents (same order, may be empty): each object's 3D extent.
+std::vector<KittiObjectScore> score_kitti_frame(
+    const KittiFrameTruth& truth, const std::vector<stereo::StereoMatch>& matches,
+    int* without_truth, const std::vector<std::optional<stereo::ObjectExtent>>& extents = {});
 
 // The table of `camruler eval stereo --kitti`: per class, all, visible, KITTI's levels.
 std::string kitti_summary_text(const std::vector<KittiObjectScore>& rows);

@@ -11,6 +11,7 @@
 #include "camruler/stereo/disparity_kind.h"
 #include "camruler/stereo/distance_model.h"
 #include "camruler/stereo/ncc_matcher.h"
+#include "camruler/stereo/object_extent.h"
 
 #include <optional>
 #include <vector>
@@ -31,6 +32,9 @@ struct StereoObject {
   // The id's median distance, width and height over its last frames (StereoPipeline's
   // smooth_window); nullopt when smoothing is off, the object has no id or no estimate.
   std::optional<SizeEstimate> smoothed;
+  // The 3D extent from the disparity inside the box (object_extent.h): the fitted box and the
+  // points' distance, beside the box-times-Z/f estimate; nullopt when unmatched or not measured.
+  std::optional<ObjectExtent> extent;
 };
 
 // Pairs objects[i] with matches[i] (same size) and the model's estimate from its disparity.

@@ -5,6 +5,7 @@
 #include "camruler/detect/yolo_detector.h"
 #include "camruler/stereo/board_calibration.h"
 #include "camruler/stereo/box_occlusion.h"
+#include "camruler/stereo/object_extent.h"
 #include "camruler/stereo/rectifier.h"
 #include "camruler/track/track_smoother.h"
 #include "camruler/track/tracker.h"
@@ -63,6 +64,7 @@ struct StereoPipeline::Impl {
   StereoStageTimes total;
 
   std::optional<PipelineError> set_up_first_frame(cv::Size size);
+  cv::Point2d principal_point(cv::Size size) const;
   std::optional<PipelineError> make_detector(cv::Size frame_size);
   std::vector<LeftObject> objects_of_frame(Ahead& current);
   void smooth(std::vector<StereoObject>& objects);
@@ -87,6 +89,16 @@ std::optional<PipelineError> StereoPipeline::Impl::make_detector(cv::Size frame_
     pool = detect::FrameParallelDetector::create(yo, options.detect_workers, &why);
   if (detector || pool) return std::nullopt;
   return PipelineError{PipelineStatus::kModelUnavailable, why};
+}
+
+// The measured (rectified) left camera's principal point; the image centre without a calibration.
+cv::Point2d StereoPipeline::Impl::principal_point(cv::Size size) const {
+  if (const auto& calib = options.calibration) {
+    const cv::Mat& k = rectify && !calib->left_projection.empty() ? calib->left_projection
+                                                                  : calib->left_camera_matrix;
+    if (!k.empty()) return {k.at<double>(0, 2), k.at<double>(1, 2)};
+  }
+  return {0.5 * (size.width - 1), 0.5 * (size.height - 1)};
 }
 
 // What the first frame's size decides: the calibration check, rectification, the detector.
@@ -207,6 +219,14 @@ StereoFrame StereoPipeline::Impl::measure(Ahead current) {
   frame.objects = estimate_objects(objects, matches, model, options.disparity);
   smooth(frame.objects);
   total.model_ms += ms_since(t);
+  if (options.measure_extent) {
+    t = Clock::now();
+    auto extents =
+        measure_object_extents(lg, rg, boxes, matches, model, principal_point(lg.size()));
+    for (size_t i = 0; i < frame.objects.size() && i < extents.size(); ++i)
+      frame.objects[i].extent = std::move(extents[i]);
+    total.extent_ms += ms_since(t);
+  }
   frame.left = std::move(current.left);
   return frame;
 }

@@ -34,6 +34,7 @@ namespace camruler::stereo {
 // detector's result when detectors work ahead.
 struct StereoStageTimes {
   double rectify_ms = 0, detect_ms = 0, track_ms = 0, match_ms = 0, model_ms = 0;
+  double extent_ms = 0;  // dense disparity and 3D boxes
 };
 
 struct StereoFrame {

@@ -59,6 +59,8 @@ struct StereoPipelineOptions {
   int band_px = -1;
   DisparityKind disparity = DisparityKind::kSubpixel;
   int smooth_window = 0;  // > 0: each id's median over its last N frames (StereoObject::smoothed)
+  // Each matched object's 3D extent from the dense disparity in its box (StereoObject::extent).
+  bool measure_extent = true;
 
   // nullopt when the options are usable; else kInvalidOptions or kBadInput and why.
   std::optional<PipelineError> validate() const;
