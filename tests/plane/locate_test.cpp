@@ -157,6 +157,16 @@ TEST(LocateJson, ReportHasSchemaAndCentres) {
   EXPECT_TRUE(j["objects"][0]["height_from_edges_mm"].is_number());
 }
 
+TEST(LocateJson, CalibrationSaysWhichEmptyPhotoIsKeptOnlyWhenOneIs) {
+  PlaneCalibration cal;
+  EXPECT_FALSE(io::plane_calibration_to_json(cal).contains("background"));
+  cal.background = BackgroundReference{"cell/empty.jpg", cv::Size(2592, 1944), "fnv1a64:0123"};
+  const nlohmann::json j = io::plane_calibration_to_json(cal)["background"];
+  EXPECT_EQ(j["image"], "cell/empty.jpg");
+  EXPECT_EQ(j["image_size"], nlohmann::json::array({2592, 1944}));
+  EXPECT_EQ(j["hash"], "fnv1a64:0123");
+}
+
 // The failure that hysteresis fixes: a dark purple box whose shaded side stands over black
 // squares differs from them by less than the plain threshold, so without the weak pixels the
 // object fell apart in two pieces (one of them spurious, the cuboid off by 25 mm).

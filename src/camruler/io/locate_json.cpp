@@ -57,6 +57,12 @@ nlohmann::json plane_calibration_to_json(const plane::PlaneCalibration& c) {
   } else {
     j["camera"] = nullptr;
   }
+  // Only when the empty cell's photo is kept, so that other calibrations' JSON is unchanged.
+  if (c.background)
+    j["background"] = {
+        {"image", c.background->path},
+        {"image_size", {c.background->image_size.width, c.background->image_size.height}},
+        {"hash", c.background->content_hash}};
   return j;
 }
 

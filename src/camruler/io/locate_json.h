@@ -17,7 +17,8 @@ nlohmann::json locate_report_to_json(const plane::LocateReport& report,
                                      const plane::PlaneCalibration& calibration,
                                      const std::string& image_name);
 
-// The calibration's summary (board, origin, homography, pose) as it appears in the report.
+// The calibration's summary (board, origin, homography, pose, and the kept empty-cell photo:
+// background {image, image_size, hash} when there is one) as it appears in the report.
 nlohmann::json plane_calibration_to_json(const plane::PlaneCalibration& calibration);
 
 }  // namespace camruler::io
