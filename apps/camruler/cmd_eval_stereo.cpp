@@ -36,8 +36,7 @@ namespace {
 namespace fs = std::filesystem;
 
 int fail(int code, const std::string& message) {
-  std::cerr << "camruler eval stereo: " << message << "\n";
-  return code;
+  return std::cerr << "camruler eval stereo: " << message << "\n", code;
 }
 
 struct Options {
@@ -68,26 +67,20 @@ int eval_kitti(const std::string& dir, const stereo::MatchOptions& match, bool o
   for (const std::string& id : frames) {
     std::string why;
     const auto truth = io::read_kitti_frame(dir, id, &why);
-    if (!truth) {
-      fail(0, id + ": " + why + ", skipped");
-      continue;
-    }
+    if (!truth && !fail(0, id + ": " + why + ", skipped")) continue;
     const auto left = load_gray(io::kitti_image_path(dir, "image_2", id)),
                right = load_gray(io::kitti_image_path(dir, "image_3", id));
-    if (!left || !right) {
-      fail(0, id + ": images unreadable, skipped");
-      continue;
-    }
+    if ((!left || !right) && !fail(0, id + ": images unreadable, skipped")) continue;
     std::vector<cv::Rect2d> boxes;
     for (const auto& o : truth->objects) boxes.push_back(o.box_in_left);
     const std::vector<stereo::StereoMatch> matches =
         occlusion ? stereo::match_boxes_in_right(*left, *right, boxes, match)
                   : match_each(*left, *right, boxes, match);
-    const auto extents = stereo::measure_object_extents(
-        *left, *right, boxes, matches,
-        stereo::DistanceModel::pinhole(truth->focal_px(), truth->baseline_m() * 1000),
-        {truth->p2(0, 2), truth->p2(1, 2)});
-    for (auto& row : eval::score_kitti_frame(*truth, matches, &without_truth, extents))
+    const auto model = stereo::DistanceModel::pinhole(truth->focal_px(), truth->baseline_m() * 1e3);
+    for (auto& row : eval::score_kitti_frame(
+             *truth, matches, &without_truth,
+             stereo::measure_object_extents(*left, *right, boxes, matches, model,
+                                            {truth->p2(0, 2), truth->p2(1, 2)})))
       rows.push_back(std::move(row));
   }
   std::cout << "KITTI (" << dir << "): " << frames.size() << " frames, " << rows.size()
