@@ -2,6 +2,7 @@
 
 #include "camruler/plane/board_search.h"
 
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -174,6 +175,20 @@ double extreme_corner_shift(const std::vector<cv::Point2f>& found, const BoardSp
   return best;
 }
 
+// OpenCV's quick test for a checkerboard's pattern (the classic finder's fast check) on a reduced
+// copy: a few milliseconds, where the full search of a photo without the board takes about a
+// second. The cell's board was calibrated from a photo of this camera, so where it is in view
+// its squares are as large as then, and large enough for the reduced copy.
+bool board_may_be_in_view(const cv::Mat& gray, const BoardSpec& board) {
+  constexpr int kQuickSide = 1280;
+  const int side = std::max(gray.cols, gray.rows);
+  cv::Mat small = gray;
+  if (side > kQuickSide)
+    cv::resize(gray, small, cv::Size(), double(kQuickSide) / side, double(kQuickSide) / side,
+               cv::INTER_AREA);
+  return cv::checkChessboard(small, cv::Size(board.inner_cols, board.inner_rows));
+}
+
 }  // namespace
 
 BackgroundCheck check_background(const cv::Mat& bgr, const PlaneCalibration& c,
@@ -219,7 +234,7 @@ BackgroundCheck check_background(const cv::Mat& bgr, const PlaneCalibration& c,
     return check;
   }
   // Too few corners at their place: the board moved further, or is covered, or is gone.
-  if (o.search_whole_photo) {
+  if (o.search_whole_photo && board_may_be_in_view(gray, c.board)) {
     BoardSearchOptions quick;
     quick.fall_back = false;
     const BoardSearch search = search_board(gray, c.board, quick);
