@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 
@@ -64,6 +65,33 @@ TEST(RealPhotos, SimilarCoinsNeedAPositionAndThenGiveOne) {
   // The reference coin is the one alone on the right of the photo.
   EXPECT_GT(chosen.sheet->disc_center_in_image.x, 2000);
   EXPECT_GE(chosen.objects.size(), 6u);
+}
+
+// The coins and washers around the reference, with the diameters written on them (the
+// README's positions): each found one is reported as a disc of its rim's diameter (its shadow
+// left out), not as an ellipse. Scale only, so their mean error is bounded loosely.
+TEST(RealPhotos, CoinsAroundTheReferenceAreDiscsOfTheirDiameter) {
+  const fs::path file = real_photo("IMG_1940.jpeg");
+  if (file.empty()) GTEST_SKIP() << "no ../shared/data/real_dev (the shared data is not here)";
+  const measure::MeasureReport report = measured(file, "disc:24.75@right");
+  ASSERT_TRUE(report.ok()) << report.message;
+  const struct {
+    cv::Point2d at;
+    double diameter_mm;
+  } written[] = {{{572, 682}, 24.9},   {{1268, 731}, 22.7}, {{587, 1393}, 20.0},
+                 {{1224, 1384}, 22.6}, {{560, 2033}, 19.0}, {{1185, 2083}, 22.8},
+                 {{585, 2899}, 24.9},  {{1244, 2952}, 19.0}};
+  int discs = 0;
+  double error_sum = 0;
+  for (const auto& w : written)
+    for (const auto& o : report.objects)
+      if (o.label == "disc" && cv::norm(o.center_in_image - w.at) < 60) {
+        ++discs;
+        EXPECT_NEAR(o.metrics.length_mm, o.metrics.width_mm, 0.05);
+        error_sum += std::abs(o.metrics.length_mm / w.diameter_mm - 1);
+      }
+  EXPECT_GE(discs, 6);
+  EXPECT_LT(error_sum / std::max(discs, 1), 0.035);
 }
 
 }  // namespace

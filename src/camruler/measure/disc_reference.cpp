@@ -1,6 +1,7 @@
 #include "camruler/measure/disc_reference.h"
 
 #include "camruler/core/shape_metrics.h"
+#include "camruler/measure/disc_rim_circle.h"
 #include "camruler/measure/subpixel_outline.h"
 
 #include <opencv2/imgproc.hpp>
@@ -177,6 +178,27 @@ std::optional<Blob> refine_blob(const cv::Mat& bgr, const cv::Mat& full_mask,
   blob.ellipse = cv::fitEllipse(pf);
   blob.edge_contrast = std::sqrt(double(dd));
   return blob;
+}
+
+// The rim of a round blob: the ellipse through the outline points that follow its rim circle,
+// when at least a third of the outline does (the rest is the shadow and edge wall that join the
+// outline on one side).
+std::optional<cv::RotatedRect> disc_rim(const Blob& blob) {
+  if (blob.roundness.axis_ratio < 0.85 || std::abs(1 - blob.roundness.fill_ratio) > 0.05)
+    return std::nullopt;
+  const auto rim = fit_rim_circle(blob.outline_px);
+  if (!rim || rim->inlier_fraction < 0.35 || rim->inliers.size() < 12) return std::nullopt;
+  return cv::fitEllipse(std::vector<cv::Point2f>(rim->inliers.begin(), rim->inliers.end()));
+}
+
+// A circle of `radius` around `center` as a closed outline of 360 points.
+std::vector<cv::Point2d> circle_outline(const cv::Point2d& center, double radius) {
+  std::vector<cv::Point2d> outline(360);
+  for (size_t k = 0; k < outline.size(); ++k) {
+    const double a = 2 * CV_PI * double(k) / double(outline.size());
+    outline[k] = center + radius * cv::Point2d(std::cos(a), std::sin(a));
+  }
+  return outline;
 }
 
 // How far a disc lies in a direction (larger is further), in the photo's own proportions so that
@@ -392,10 +414,14 @@ MeasureReport measure_with_disc(const cv::Mat& bgr, const MeasureOptions& option
   if (!choice.note.empty()) report.notes.push_back(choice.note);
   const size_t ref = round[*choice.index];
   const Blob& disc = blobs[ref];
-  const double major_px = std::max(disc.ellipse.size.width, disc.ellipse.size.height);
+  double major_px = std::max(disc.ellipse.size.width, disc.ellipse.size.height);
+  cv::Point2d centre(disc.ellipse.center);
+  if (const auto rim = disc_rim(disc)) {
+    major_px = std::max(rim->size.width, rim->size.height);
+    centre = rim->center;
+  }
   const double scale = options.reference.short_mm / major_px;  // mm per px
   const double radius = major_px / 2;
-  const cv::Point2d centre(disc.ellipse.center);
 
   SheetDetection det;
   det.is_disc = true;
@@ -421,7 +447,12 @@ MeasureReport measure_with_disc(const cv::Mat& bgr, const MeasureOptions& option
     const Blob& b = blobs[i];
     ObjectMeasurement o;
     o.contour_in_image = b.outline_px;
-    for (const auto& p : b.outline_px) o.outline_in_sheet.push_back(p * scale);
+    // A coin or washer is reported by its rim circle's diameter, without its shadow.
+    const auto rim = disc_rim(b);
+    if (rim) o.label = "disc";
+    const double diameter = rim ? std::max(rim->size.width, rim->size.height) : 0;
+    for (const auto& p : rim ? circle_outline(rim->center, diameter / 2) : b.outline_px)
+      o.outline_in_sheet.push_back(p * scale);
     o.metrics = compute_shape_metrics(o.outline_in_sheet);
     if (o.metrics.area_mm2 < options.min_object_area_mm2) continue;
     std::vector<cv::Point2f> pf(b.outline_px.begin(), b.outline_px.end());

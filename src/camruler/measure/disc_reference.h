@@ -6,8 +6,10 @@
 // halfway between its own colour and the table around it (so blur does not bias its size) with a
 // sub-pixel outline. The candidates for the reference are the blobs that pass a circle gate
 // (fitted-ellipse residual, area over ellipse area, axis ratio); which of them is the reference is
-// choose_reference_disc()'s decision (below). Scale = diameter_mm / major axis px, since the
-// major axis of a slightly tilted disc is its unforeshortened diameter.
+// choose_reference_disc()'s decision (below). Scale = diameter_mm / major axis px of the rim
+// (disc_rim_circle.h: the outline's shadow side left out), since the major axis of a slightly
+// tilted disc is its unforeshortened diameter. Other round blobs (coins, washers) are reported
+// as discs ("disc" label) of their rim's diameter.
 //
 //   MeasureOptions options;
 //   options.reference = *parse_reference_spec("disc:24.26");
