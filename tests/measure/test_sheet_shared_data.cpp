@@ -53,8 +53,9 @@ TEST(SheetSharedData, IndependentRendersHaveNoConfidentWrongSheet) {
     }
   }
   ASSERT_GT(scenes, 0);
-  // Most are found; which ones are not is left to the scorer (these are samples, not the target).
-  EXPECT_GE(found, scenes * 3 / 4);
+  // All but one at most (a shadow across a side, two corners under cans and a dim coloured panel
+  // beside the sheet are among them); which one is left to the scorer.
+  EXPECT_GE(found, scenes - 1);
 }
 
 TEST(SheetSharedData, RealPhotosOfSheetsAreAccepted) {

@@ -12,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -24,12 +25,16 @@ constexpr double kSameSheet = 0.01;
 constexpr double kMarginWorthTesting = 0.2;
 // Hypotheses refined on the full image, at most (each costs a few thousand edge profiles).
 constexpr size_t kMaxRefined = 24;
+// Another sheet's paper is at least this bright relative to the best one's, and its chromaticity
+// at most this far from it (the light's colour varies a little across a photo).
+constexpr double kOtherSheetMinLuma = 0.6;
+constexpr double kOtherSheetMaxColourDifference = 0.06;
 
 // The coarse hypotheses of all searches, best prior first, without near-duplicates.
-std::vector<QuadCandidate> coarse_candidates(const cv::Mat& small, double to_full) {
+std::vector<QuadCandidate> coarse_candidates(const cv::Mat& small, double to_full, double aspect) {
   std::vector<QuadCandidate> all = bright_region_candidates(small, to_full);
   for (auto& c : edge_region_candidates(small, to_full)) all.push_back(c);
-  for (auto& c : line_candidates(small, to_full)) all.push_back(c);
+  for (auto& c : line_candidates(small, to_full, aspect)) all.push_back(c);
   std::stable_sort(all.begin(), all.end(), [](const QuadCandidate& a, const QuadCandidate& b) {
     return a.prior > b.prior;
   });
@@ -45,13 +50,21 @@ std::vector<QuadCandidate> coarse_candidates(const cv::Mat& small, double to_ful
   return kept;
 }
 
-// Median chroma ((max - min) / max of B, G, R) over a grid inside the quad: paper is close to
-// neutral, most objects that could pass for a sheet are not.
-double interior_chroma(const cv::Mat& bgr, const ImageQuad& quad) {
+// What the inside of a quad looks like, over a grid clear of its sides: the median chroma
+// ((max - min) / max of B, G, R; paper is close to neutral, most objects that could pass for a
+// sheet are not), the median luma and chromaticity.
+struct Interior {
+  double chroma = 1.0;
+  double luma = 0;
+  cv::Vec3d chromaticity{1.0 / 3, 1.0 / 3, 1.0 / 3};  // B, G, R over their sum, medians
+};
+
+Interior interior_of(const cv::Mat& bgr, const ImageQuad& quad) {
   const ImageQuad unit{{{0, 0}, {1, 0}, {1, 1}, {0, 1}}};
   const auto image_from_unit = PlaneHomography::from_points(unit, quad);
-  if (!image_from_unit) return 1.0;
-  std::vector<double> chroma;
+  if (!image_from_unit) return {};
+  std::vector<double> chroma, luma;
+  std::array<std::vector<double>, 3> channels;
   constexpr int kGrid = 12;
   for (int i = 0; i < kGrid; ++i)
     for (int j = 0; j < kGrid; ++j) {
@@ -62,16 +75,32 @@ double interior_chroma(const cv::Mat& bgr, const ImageQuad& quad) {
       const cv::Vec3b v = bgr.at<cv::Vec3b>(y, x);
       const int hi = std::max({v[0], v[1], v[2]}), lo = std::min({v[0], v[1], v[2]});
       chroma.push_back(double(hi - lo) / std::max(hi, 1));
+      luma.push_back(0.114 * v[0] + 0.587 * v[1] + 0.299 * v[2]);
+      const double sum = v[0] + v[1] + v[2] + 3.0;
+      for (int c = 0; c < 3; ++c) channels[c].push_back((v[c] + 1.0) / sum);
     }
-  if (chroma.empty()) return 1.0;
-  std::nth_element(chroma.begin(), chroma.begin() + chroma.size() / 2, chroma.end());
-  return chroma[chroma.size() / 2];
+  if (chroma.empty()) return {};
+  auto median = [](std::vector<double>& v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  return {median(chroma),
+          median(luma),
+          {median(channels[0]), median(channels[1]), median(channels[2])}};
 }
 
 struct Evaluated {
   SheetDetection det;
-  double chroma = 0;  // interior_chroma
+  Interior interior;
 };
+
+// A second confident outline beside the best one is another sheet only if it is the same kind
+// of paper under the same light: a dim coloured panel or a dark card whose outline happens to
+// have the reference's proportions is not (it is an object beside the sheet).
+bool looks_like_same_paper(const Interior& other, const Interior& best) {
+  return other.luma >= kOtherSheetMinLuma * best.luma &&
+         cv::norm(other.chromaticity - best.chromaticity) <= kOtherSheetMaxColourDifference;
+}
 
 std::optional<SheetDetection> detection_from_fit(const QuadFit& fit, const ReferenceSpec& ref,
                                                  const cv::Size& image_size) {
@@ -193,7 +222,7 @@ void resolve_rivals(std::vector<Evaluated>& evaluated, const cv::Mat& small_luma
         continue;
       }
       // An inner outline more coloured than the outer one's interior is an object on the sheet.
-      const bool object_like = inner.chroma > outer.chroma + 0.08;
+      const bool object_like = inner.interior.chroma > outer.interior.chroma + 0.08;
       factor[i] = std::min(factor[i], nesting_factor(outer.det.confidence, object_like));
     }
   for (size_t i = 0; i < evaluated.size(); ++i) {
@@ -241,7 +270,8 @@ SheetReport detect_sheet(const cv::Mat& bgr, const SheetDetectorOptions& options
   gray = smooth_against_noise(gray, noise, 1.0);
   if (const double sigma = noise_blur_sigma(noise, scale); sigma > 0)
     cv::GaussianBlur(small, small, cv::Size(0, 0), sigma);
-  const std::vector<QuadCandidate> candidates = coarse_candidates(small, 1.0 / scale);
+  const std::vector<QuadCandidate> candidates =
+      coarse_candidates(small, 1.0 / scale, options.reference.aspect());
   const double search = std::max(6.0, 4.0 / scale);
   std::vector<CandidateFit> fits;
   bool any_confident = false;
@@ -257,18 +287,17 @@ SheetReport detect_sheet(const cv::Mat& bgr, const SheetDetectorOptions& options
                                         search, blur_sigma, options.min_confidence);
   std::vector<Evaluated> evaluated;
   for (const CandidateFit& f : fits)
-    if (f.det) evaluated.push_back({*f.det, interior_chroma(bgr, f.det->corners_in_image)});
+    if (f.det) evaluated.push_back({*f.det, interior_of(bgr, f.det->corners_in_image)});
   cv::Mat small_luma;
   cv::cvtColor(small, small_luma, cv::COLOR_BGR2GRAY);
   resolve_rivals(evaluated, small_luma, scale);
   // Distinct sheets: hypotheses that do not overlap a better one.
-  std::vector<const SheetDetection*> found;
+  std::vector<const Evaluated*> found;
   for (const Evaluated& ev : evaluated) {
-    const SheetDetection& e = ev.det;
-    const bool overlaps = std::any_of(found.begin(), found.end(), [&](const SheetDetection* f) {
-      return quads_overlap(e.corners_in_image, f->corners_in_image);
+    const bool overlaps = std::any_of(found.begin(), found.end(), [&](const Evaluated* f) {
+      return quads_overlap(ev.det.corners_in_image, f->det.corners_in_image);
     });
-    if (!overlaps) found.push_back(&e);
+    if (!overlaps) found.push_back(&ev);
   }
   if (found.empty()) {
     report.failure = SheetFailure::kNotFound;
@@ -277,10 +306,11 @@ SheetReport detect_sheet(const cv::Mat& bgr, const SheetDetectorOptions& options
                     "visible against the table, and not mostly covered";
     return report;
   }
-  const SheetDetection& best = *found.front();
+  const SheetDetection& best = found.front()->det;
   report.best_candidate = best;
-  const int confident = int(std::count_if(found.begin(), found.end(), [&](const SheetDetection* s) {
-    return s->confidence >= options.min_confidence;
+  const int confident = int(std::count_if(found.begin(), found.end(), [&](const Evaluated* s) {
+    return s->det.confidence >= options.min_confidence &&
+           (s == found.front() || looks_like_same_paper(s->interior, found.front()->interior));
   }));
   if (confident >= 2) {
     report.failure = SheetFailure::kMultiple;

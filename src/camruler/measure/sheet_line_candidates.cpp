@@ -1,6 +1,7 @@
 #include "camruler/measure/sheet_line_candidates.h"
 
 #include "camruler/core/line2d.h"
+#include "camruler/measure/sheet_orientation.h"
 
 #include <opencv2/imgproc.hpp>
 
@@ -13,6 +14,10 @@ namespace {
 
 constexpr int kMaxSegments = 300;  // longest Hough segments kept
 constexpr int kMaxLines = 40;      // merged lines kept, most supported first
+// Shape error (core/rectangle_in_perspective.h) of a coarse quadrilateral at which its prior is
+// multiplied by exp(-1/2), and the plausibility below which it is not considered.
+constexpr double kCoarseShapeTolerance = 0.08;
+constexpr double kMinPlausibility = 0.05;
 
 struct EdgeLine {
   Line2d line;
@@ -135,24 +140,54 @@ bool faces(const EdgeLine& from, const EdgeLine& to) {
   return from.bright_normal.dot(to.middle() - from.middle()) > 0;
 }
 
-}  // namespace
-
-std::vector<QuadCandidate> line_candidates(const cv::Mat& small_bgr, double to_full,
-                                           int max_candidates) {
+// The lines of one scale: `small_bgr` downscaled by `downscale` (1: as it is), with the gradients
+// they were found on, in that scale's pixels.
+struct ScaleLines {
   cv::Mat gray;
-  cv::cvtColor(small_bgr, gray, cv::COLOR_BGR2GRAY);
-  cv::GaussianBlur(gray, gray, cv::Size(0, 0), 1.0);
   Gradients g;
+  double min_gradient = 0;
+  std::vector<EdgeLine> lines;
+};
+
+ScaleLines lines_at_scale(const cv::Mat& small_bgr, double downscale) {
+  ScaleLines s;
+  cv::Mat bgr = small_bgr;
+  if (downscale < 1.0) cv::resize(small_bgr, bgr, cv::Size(), downscale, downscale, cv::INTER_AREA);
+  cv::cvtColor(bgr, s.gray, cv::COLOR_BGR2GRAY);
+  cv::GaussianBlur(s.gray, s.gray, cv::Size(0, 0), 1.0);
   // Scaled by 1/8: the slope in grey levels per pixel (a step of s levels reads about s/2.5).
-  cv::Sobel(gray, g.gx, CV_32F, 1, 0, 3, 1.0 / 8);
-  cv::Sobel(gray, g.gy, CV_32F, 0, 1, 3, 1.0 / 8);
+  cv::Sobel(s.gray, s.g.gx, CV_32F, 1, 0, 3, 1.0 / 8);
+  cv::Sobel(s.gray, s.g.gy, CV_32F, 0, 1, 3, 1.0 / 8);
   // An edge must stand out of the table's texture and the noise; paper on a white desk is a step
   // of a few grey levels, so the floor is low.
-  const double min_gradient = std::max(0.8, 2.5 * median_gradient(g));
-  const std::vector<EdgeLine> lines = merge_segments(long_segments(gray, min_gradient), g);
+  s.min_gradient = std::max(0.8, 2.5 * median_gradient(s.g));
+  s.lines = merge_segments(long_segments(s.gray, s.min_gradient), s.g);
+  return s;
+}
 
-  const double min_side = std::min(small_bgr.cols, small_bgr.rows);
-  const double image_area = double(small_bgr.cols) * small_bgr.rows;
+// 1 for a quadrilateral that a plausible camera sees as the reference rectangle, falling to 0 as
+// its shape departs from it: coarse corners are a pixel or two off, so the tolerance is wide, but
+// the outline of a can or of two unrelated edges is far off.
+double shape_plausibility(const ImageQuad& q, double aspect, const cv::Size& size) {
+  const auto oriented = orient_sheet(q, aspect, size);
+  if (!oriented) return 0;
+  const double e = oriented->fit.error / kCoarseShapeTolerance;
+  return std::exp(-0.5 * e * e);
+}
+
+struct Scored {
+  ImageQuad quad;
+  double score;
+};
+
+// The quadrilaterals of one scale's lines, in that scale's pixels, best first.
+std::vector<Scored> scored_quads(const ScaleLines& s, double aspect) {
+  const std::vector<EdgeLine>& lines = s.lines;
+  const Gradients& g = s.g;
+  const double min_gradient = s.min_gradient;
+  const cv::Size size = s.gray.size();
+  const double min_side = std::min(size.width, size.height);
+  const double image_area = double(size.width) * size.height;
   std::vector<OppositePair> pairs;
   for (int i = 0; i < int(lines.size()); ++i)
     for (int j = i + 1; j < int(lines.size()); ++j) {
@@ -163,10 +198,6 @@ std::vector<QuadCandidate> line_candidates(const cv::Mat& small_bgr, double to_f
       if (faces(p, q) && faces(q, p)) pairs.push_back({i, j});
     }
 
-  struct Scored {
-    ImageQuad quad;
-    double score;
-  };
   std::vector<Scored> scored;
   for (size_t u = 0; u < pairs.size(); ++u)
     for (size_t v = u + 1; v < pairs.size(); ++v) {
@@ -185,7 +216,7 @@ std::vector<QuadCandidate> line_candidates(const cv::Mat& small_bgr, double to_f
       q = clockwise(q);
       const double area = quad_signed_area(q);
       if (area < 0.02 * image_area || area > 0.95 * image_area) continue;
-      if (!quad_inside_image(q, small_bgr.size(), 0.01 * min_side)) continue;
+      if (!quad_inside_image(q, size, 0.01 * min_side)) continue;
       const cv::Point2d centre = quad_centre(q);
       double product = 1, worst = 1;
       for (int k = 0; k < 4 && worst > 0.15; ++k) {
@@ -198,25 +229,44 @@ std::vector<QuadCandidate> line_candidates(const cv::Mat& small_bgr, double to_f
         worst = std::min(worst, s);
       }
       if (worst <= 0.15) continue;
-      scored.push_back({q, std::pow(product, 0.25)});
+      // A shape no camera sees as the reference is no sheet, however clean its sides.
+      const double plausibility = shape_plausibility(q, aspect, size);
+      if (plausibility < kMinPlausibility) continue;
+      scored.push_back({q, std::pow(product, 0.25) * plausibility});
     }
   std::sort(scored.begin(), scored.end(),
             [](const Scored& a, const Scored& b) { return a.score > b.score; });
+  return scored;
+}
+
+}  // namespace
+
+std::vector<QuadCandidate> line_candidates(const cv::Mat& small_bgr, double to_full, double aspect,
+                                           int max_candidates) {
+  // Two scales: at the finer one the sides are located best; at the coarser one a faint edge on
+  // a finely textured table (speckled stone, grain) stands out of the texture, which averages
+  // away, and an edge broken by speckles comes as one segment.
   std::vector<QuadCandidate> out;
-  for (const Scored& s : scored) {
-    if (int(out.size()) >= max_candidates) break;
-    const double tolerance = 0.02 * quad_diagonal(s.quad);
-    const bool duplicate = std::any_of(out.begin(), out.end(), [&](const QuadCandidate& c) {
-      ImageQuad small_quad;
-      for (int k = 0; k < 4; ++k) small_quad[k] = c.quad[k] / to_full;
-      return max_corner_distance(s.quad, small_quad) < tolerance;
-    });
-    if (duplicate) continue;
-    QuadCandidate c;
-    for (int k = 0; k < 4; ++k) c.quad[k] = s.quad[k] * to_full;
-    c.prior = s.score;
-    out.push_back(c);
+  for (const double downscale : {1.0, 0.5}) {
+    const ScaleLines lines = lines_at_scale(small_bgr, downscale);
+    int taken = 0;
+    for (const Scored& s : scored_quads(lines, aspect)) {
+      if (taken >= max_candidates) break;
+      QuadCandidate c;
+      for (int k = 0; k < 4; ++k) c.quad[k] = s.quad[k] * (to_full / downscale);
+      const double tolerance = 0.02 * quad_diagonal(c.quad);
+      const bool duplicate = std::any_of(out.begin(), out.end(), [&](const QuadCandidate& o) {
+        return max_corner_distance(c.quad, o.quad) < tolerance;
+      });
+      if (duplicate) continue;
+      c.prior = s.score;
+      out.push_back(c);
+      ++taken;
+    }
   }
+  std::stable_sort(out.begin(), out.end(), [](const QuadCandidate& a, const QuadCandidate& b) {
+    return a.prior > b.prior;
+  });
   return out;
 }
 

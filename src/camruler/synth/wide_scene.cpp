@@ -1,6 +1,7 @@
 #include "camruler/synth/wide_scene.h"
 
 #include "camruler/synth/scene_draw.h"
+#include "camruler/synth/sheet_condition_scene.h"
 
 #include <opencv2/imgproc.hpp>
 
@@ -376,6 +377,8 @@ const char* scene_kind_name(SceneKind kind) {
       return "wide";
     case SceneKind::kSolid:
       return "solid";
+    case SceneKind::kSheet:
+      return "sheet";
     case SceneKind::kDefault:
       break;
   }
@@ -386,6 +389,7 @@ std::optional<SceneKind> parse_scene_kind(const std::string& name) {
   if (name == "default") return SceneKind::kDefault;
   if (name == "wide") return SceneKind::kWide;
   if (name == "solid") return SceneKind::kSolid;
+  if (name == "sheet") return SceneKind::kSheet;
   return std::nullopt;
 }
 
@@ -436,6 +440,8 @@ SceneSpec scene_of_kind(SceneKind kind, const RandomSceneOptions& options, uint6
       return wide_scene(options, seed);
     case SceneKind::kSolid:
       return solid_scene(options, seed);
+    case SceneKind::kSheet:
+      return sheet_condition_scene(options, seed);
     case SceneKind::kDefault:
       break;
   }

@@ -20,14 +20,16 @@ namespace camruler::synth {
 
 // kSolid: one to three boxes, standing and lying cylinders of many sizes and colours on the
 // sheet (with their cast shadows), nothing flat: for scoring three-dimensional measurement.
-enum class SceneKind { kDefault, kWide, kSolid };
+// kSheet: one condition that makes the sheet itself hard to find per scene
+// (sheet_condition_scene.h).
+enum class SceneKind { kDefault, kWide, kSolid, kSheet };
 const char* scene_kind_name(SceneKind kind);
 std::optional<SceneKind> parse_scene_kind(const std::string& name);
 
 SceneSpec wide_scene(const RandomSceneOptions& options, uint64_t seed);
 SceneSpec solid_scene(const RandomSceneOptions& options, uint64_t seed);
 
-// random_scene, wide_scene or solid_scene.
+// random_scene, wide_scene, solid_scene or sheet_condition_scene.
 SceneSpec scene_of_kind(SceneKind kind, const RandomSceneOptions& options, uint64_t seed);
 
 }  // namespace camruler::synth
