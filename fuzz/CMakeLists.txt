@@ -33,7 +33,7 @@ camruler_fuzzer(stereo_calibration
   SOURCES ${src}/io/stereo_calibration_io.cpp ${src}/io/file_storage_matrix.cpp
   ${src}/io/calibration_file.cpp LIBS opencv_core)
 camruler_fuzzer(plane_calibration
-  SOURCES ${src}/io/plane_calibration_io.cpp ${src}/io/file_storage_matrix.cpp
+  SOURCES ${src}/io/plane_calibration_io.cpp ${src}/io/file_storage_matrix.cpp ${src}/io/file_hash.cpp
   ${src}/io/calibration_file.cpp LIBS opencv_core)
 camruler_fuzzer(yolo_graph SOURCES ${src}/detect/yolo_graph.cpp
   LIBS onnx_proto protobuf::libprotobuf opencv_core)
