@@ -11,8 +11,10 @@
 // detector, the tracker and the matcher all do their real work. Needs
 // ../shared/models/yolov8n-coco-opset12.onnx for the detector cases (skipped when absent).
 #include "camruler/media/image_decoding.h"
+#include "camruler/stereo/box_occlusion.h"
 #include "camruler/stereo/distance_model.h"
 #include "camruler/stereo/ncc_matcher.h"
+#include "camruler/stereo/object_extent.h"
 #include "camruler/stereo/stereo_pipeline.h"
 
 #include <benchmark/benchmark.h>
@@ -61,7 +63,8 @@ bool pipeline_ready(camruler::stereo::StereoPipeline& pipeline, long& objects) {
 
 // StereoPipeline options for the benchmark: the detector (at imgsz 480, the frame's aspect when
 // rect), BoT-SORT, the whole-box NCC match (the paper's) and the pinhole model.
-camruler::stereo::StereoPipelineOptions pipeline_options(int every, int workers, bool rect) {
+camruler::stereo::StereoPipelineOptions pipeline_options(int every, int workers, bool rect,
+                                                         bool box3d = true) {
   camruler::stereo::StereoPipelineOptions o;
   camruler::stereo::DetectorObjects detector;
   detector.model_path = kModel.string();
@@ -73,18 +76,20 @@ camruler::stereo::StereoPipelineOptions pipeline_options(int every, int workers,
   o.model = camruler::stereo::DistanceModel::pinhole(550, 75);
   o.match.method = camruler::stereo::MatchMethod::kWholeBox;
   o.band_px = 3;
+  o.measure_extent = box3d;
   return o;
 }
 
 // stereo run's work per frame through camruler::stereo::StereoPipeline: grey conversion of both
 // sides, detection every `every` frames (the tracks' Kalman velocity carries the boxes in
 // between), tracking, matching, model. With workers > 1 the detectors work ahead.
-void run_pipeline(benchmark::State& state, int every, int workers, bool rect) {
+void run_pipeline(benchmark::State& state, int every, int workers, bool rect, bool box3d = true) {
   if (!fs::exists(kModel)) {
     state.SkipWithError("../shared/models/yolov8n-coco-opset12.onnx is absent");
     return;
   }
-  auto made = camruler::stereo::StereoPipeline::create(pipeline_options(every, workers, rect));
+  auto made =
+      camruler::stereo::StereoPipeline::create(pipeline_options(every, workers, rect, box3d));
   if (auto* e = std::get_if<camruler::stereo::PipelineError>(&made)) {
     state.SkipWithError(e->message.c_str());
     return;
@@ -121,6 +126,17 @@ BENCHMARK(BM_StereoPipeline)
     ->MinTime(3.0)
     ->UseRealTime();
 
+// The same with the 3D extent of each object (box3d) off and on, in one run: its cost.
+void BM_StereoPipelineBox3d(benchmark::State& state) {
+  run_pipeline(state, int(state.range(0)), 1, true, state.range(1) != 0);
+}
+BENCHMARK(BM_StereoPipelineBox3d)
+    ->ArgsProduct({{1, 5}, {0, 1}})
+    ->ArgNames({"detect_every", "box3d"})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(3.0)
+    ->UseRealTime();
+
 // Every left frame detected, two frames in flight (detect::FrameParallelDetector: one detector
 // per core, each single-threaded), the rest as in BM_StereoPipeline with the rectangular input.
 // What `stereo run --detect-workers 2` does. Registered last: it sets OpenCV's thread count to 1.
@@ -151,6 +167,27 @@ void BM_StereoMatchOnly(benchmark::State& state) {
   state.counters["fps"] = benchmark::Counter(double(frames), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_StereoMatchOnly)->Arg(0)->Arg(1)->ArgName("patches")->Unit(benchmark::kMillisecond);
+
+// The 3D extent alone (dense disparity, ground, box fit) of the same 6 boxes, matched untimed.
+void BM_StereoExtentOnly(benchmark::State& state) {
+  camruler::stereo::MatchOptions options;
+  options.method = camruler::stereo::MatchMethod::kPatches;
+  options.max_disparity_px = 96;
+  const std::vector<cv::Rect2d> boxes = {{60, 120, 90, 200},  {200, 150, 60, 150},
+                                         {300, 80, 220, 200}, {420, 200, 50, 120},
+                                         {500, 260, 80, 80},  {120, 300, 140, 100}};
+  const auto model = camruler::stereo::DistanceModel::pinhole(550, 75);
+  const auto matches =
+      camruler::stereo::match_boxes_in_right(pair().left_gray, pair().right_gray, boxes, options);
+  long frames = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(camruler::stereo::measure_object_extents(
+        pair().left_gray, pair().right_gray, boxes, matches, model, {319.5, 239.5}));
+    ++frames;
+  }
+  state.counters["fps"] = benchmark::Counter(double(frames), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_StereoExtentOnly)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_StereoPipelineFrameParallel)
     ->Arg(2)
     ->ArgName("workers")

@@ -183,6 +183,8 @@ TEST_F(StereoCli, PatchesMeasureAnOccludedBoxAtItsOwnDepth) {
     ASSERT_TRUE(object["matched"]) << line;
     const double expected = object["id"] == 1 ? 8.0 : 20.0;
     EXPECT_NEAR(object["disparity_px"].get<double>(), expected, 1.0) << line;
+    ASSERT_TRUE(object.contains("box3d")) << line;  // the 3D extent, or why there is none
+    EXPECT_TRUE(object["box3d"].contains("points")) << line;
   }
 }
 

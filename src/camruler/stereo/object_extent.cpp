@@ -277,12 +277,17 @@ ObjectExtent extent_of(const ObjectCells& c, const std::optional<GroundPlane>& g
 // One ground plane under all the objects (a table, a road): their strips pooled.
 std::optional<GroundPlane> common_ground(const std::vector<ObjectCells>& cells,
                                          const ObjectExtentOptions& options) {
+  size_t total = 0;
+  for (const ObjectCells& c : cells) total += c.pts.below_box.size();
+  // At most about 3000 points (an even subsample): RANSAC's cost stays bounded.
+  const size_t step = std::max<size_t>(1, total / 3000);
   std::vector<cv::Point3f> pts;
   std::vector<float> tol;
-  for (const ObjectCells& c : cells) {
-    pts.insert(pts.end(), c.pts.below_box.begin(), c.pts.below_box.end());
-    tol.insert(tol.end(), c.below_tol.begin(), c.below_tol.end());
-  }
+  for (const ObjectCells& c : cells)
+    for (size_t i = 0; i < c.pts.below_box.size(); i += step) {
+      pts.push_back(c.pts.below_box[i]);
+      tol.push_back(c.below_tol[i]);
+    }
   return fit_ground(pts, tol, options.max_ground_tilt_deg);
 }
 

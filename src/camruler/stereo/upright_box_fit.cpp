@@ -61,7 +61,7 @@ double closeness(const Rectangle& r, const std::vector<double>& a, const std::ve
   return score;
 }
 
-// The best rectangle over directions 1 degree apart, then 0.1 degree around the best.
+// The best rectangle over directions 3 degrees apart, then 0.25 degree around the best.
 Rectangle best_rectangle(const std::vector<cv::Point2d>& ground, double d0) {
   std::vector<double> a, b;
   const double deg = CV_PI / 180;
@@ -75,9 +75,9 @@ Rectangle best_rectangle(const std::vector<cv::Point2d>& ground, double d0) {
       best = r;
     }
   };
-  for (int k = 0; k < 90; ++k) consider(k * deg);
+  for (int k = 0; k < 30; ++k) consider(3 * k * deg);
   const double coarse = best.angle;
-  for (int k = -10; k <= 10; ++k) consider(coarse + k * 0.1 * deg);
+  for (int k = -12; k <= 12; ++k) consider(coarse + k * 0.25 * deg);
   return best;
 }
 
@@ -97,8 +97,8 @@ std::optional<FittedBox3d> fit_upright_box(const std::vector<cv::Point3f>& point
   // Ground coordinates: e1 the camera's x axis laid on the ground, e2 forward.
   const cv::Vec3d e1 = unit(cv::Vec3d(1, 0, 0) - up * up[0]);
   const cv::Vec3d e2 = up.cross(e1);
-  // At most 4000 points are fitted (an even subsample): the fit's cost stays bounded.
-  const size_t step = std::max<size_t>(1, points.size() / 4000);
+  // At most 1500 points are fitted (an even subsample): the fit's cost stays bounded.
+  const size_t step = std::max<size_t>(1, points.size() / 1500);
   std::vector<cv::Point2d> ground;
   std::vector<double> heights;
   for (size_t i = 0; i < points.size(); i += step) {
