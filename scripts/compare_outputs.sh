@@ -25,9 +25,11 @@ same=0
 different=0
 skipped=0
 
-# Timings vary from run to run: the stereo summary's fps and latency_ms, locate's "NNN ms".
+# Timings vary from run to run: the stereo summary's fps and latency_ms, locate's "NNN ms" and
+# its JSON's timings_ms object (on one line, or spread over lines by indented JSON).
 strip_timings() {
-  sed -E 's/"fps":[0-9.eE+-]+,?//; s/"latency_ms":\{[^}]*\},?//; s/[0-9]+(\.[0-9]+)? ms$/N ms/'
+  sed -E 's/"fps":[0-9.eE+-]+,?//; s/"latency_ms":\{[^}]*\},?//; s/"timings_ms": *\{[^}]*\},?//
+    /"timings_ms": *\{/,/\}/d; s/[0-9]+(\.[0-9]+)? ms$/N ms/'
 }
 
 # compare NAME COMMAND...: runs COMMAND with {BIN} replaced by each binary and {OUT} by a file it

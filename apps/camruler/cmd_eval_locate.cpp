@@ -6,6 +6,7 @@
 // scoring is eval/locate_score.h, the cells' truth io/locate_dataset.h. See docs/WORKPLANE.md.
 #include "command.h"
 #include "exit_codes.h"
+#include "locate_options.h"
 
 #include "camruler/eval/locate_score.h"
 #include "camruler/eval/locate_tally_text.h"
@@ -23,25 +24,6 @@
 
 namespace camruler::app {
 namespace {
-
-struct EvalLocateArgs {
-  int images = 20;
-  uint64_t seed = 1;
-  std::string size = "1600x1200";
-  double f_px = 1500;
-  double tilt_min = 15, tilt_max = 40;
-  double height_min = 10, height_max = 60;
-  int boxes_max = 3;
-  bool no_intrinsics = false, shadows = false, keep_shadows = false, quiet = false;
-  int k = 0;
-  std::string anchor = "half", height = "edges", finder = "sb", dump;
-  bool background = false;       // locate against the empty photo (background_difference)
-  bool beside = false;           // boxes on the table beside the board (implies background)
-  bool light_change = false;     // the empty photo under other light (exposure, colour, gradient)
-  std::string dataset;           // plane_dev-format folder: NNNN.jpg, NNNN_empty.jpg, NNNN.json
-  bool no_background = false;    // with --dataset: the board finder instead of the empty photo
-  bool true_intrinsics = false;  // with --dataset: the renderer's K instead of the board's estimate
-};
 
 struct Run {
   const EvalLocateArgs& a;
@@ -176,44 +158,7 @@ int run_eval_locate(const EvalLocateArgs& a) {
 }
 RunFn setup_eval_locate(CLI::App& sub) {
   auto args = std::make_shared<EvalLocateArgs>();
-  sub.add_option("--images", args->images, "Generated scenes (default 20)");
-  sub.add_option("--seed", args->seed, "First seed; scene i uses seed + i (default 1)");
-  sub.add_option("--size", args->size, "Image size WxH (default 1600x1200)");
-  sub.add_option("--tilt-min", args->tilt_min, "Camera tilt range, degrees (default 15..40)");
-  sub.add_option("--tilt-max", args->tilt_max);
-  sub.add_option("--height-min", args->height_min, "Box height range, mm (default 10..60)");
-  sub.add_option("--height-max", args->height_max);
-  sub.add_option("--boxes", args->boxes_max, "At most this many boxes per scene (default 3)");
-  sub.add_flag("--no-intrinsics", args->no_intrinsics,
-               "Do not give the true intrinsics: the pose is estimated from the board alone");
-  sub.add_flag("--shadows", args->shadows, "Render cast shadows (harder; see docs/WORKPLANE.md)");
-  sub.add_flag("--keep-shadows", args->keep_shadows,
-               "Count cast shadows as part of the objects (locate without its shadow model)");
-  sub.add_option(
-      "--k", args->k,
-      "Algorithm 2's candidate count (default 0: all of E_l; the paper: a neighbourhood)");
-  sub.add_option("--anchor", args->anchor,
-                 "half (silhouette centre + V_ul/2, default) or top (top face + V_ul)");
-  sub.add_option("--height", args->height,
-                 "Height for the corrected centre: edges (fitted to E_u and E_l, default) or "
-                 "shift (read from V_ul)");
-  sub.add_option("--finder", args->finder, "Board finder: sb (default), classic or hough");
-  sub.add_flag("--quiet", args->quiet, "Only the summary table");
-  sub.add_option("--dump", args->dump, "Write each scene and its annotation into this folder");
-  sub.add_flag("--background", args->background,
-               "Locate against the empty photo (objects found as what differs from it)");
-  sub.add_flag("--beside", args->beside,
-               "Boxes on the table beside the board, located against the empty photo");
-  sub.add_flag("--light-change", args->light_change,
-               "The empty photo under other light (gradient, ambient, exposure, white balance)");
-  sub.add_option("--dataset", args->dataset,
-                 "Score a folder of cells (NNNN.jpg, NNNN_empty.jpg, NNNN.json synth-gt/1) "
-                 "instead of generated scenes: each calibrated on its empty photo and located "
-                 "against it");
-  sub.add_flag("--no-background", args->no_background,
-               "With --dataset: find objects on the board only (no empty photo)");
-  sub.add_flag("--true-intrinsics", args->true_intrinsics,
-               "With --dataset: give the renderer's camera matrix (else estimated from the board)");
+  add_eval_locate_options(sub, *args);
   return [args] { return run_eval_locate(*args); };
 }
 

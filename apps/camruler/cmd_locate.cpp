@@ -1,11 +1,11 @@
-// `camruler locate IMAGE (--plane FILE | --board COLSxROWS --square MM) [--calib FILE]
-// [--background EMPTY | --model FILE | --seg-model FILE] [--json FILE] [--annotate FILE]`: per
-// object on a calibrated work plane, in board millimetres, the naive centre, M-Calib's corrected
-// centre, the pose-corrected centre and the fitted cuboid (centre, size, height). The work is
-// plane::locate_photo (plane/locate_pipeline.h); this file wires the files to it. See
-// docs/WORKPLANE.md.
+// `camruler locate IMAGE`: per object on a calibrated work plane (--plane, or --board and --square
+// to calibrate on this photo), in board millimetres, the naive centre, M-Calib's corrected centre,
+// the pose-corrected centre and the fitted cuboid (centre, size, height). The work is
+// plane::locate_photo (plane/locate_pipeline.h); this file wires the files and the command line
+// (locate_options.h) to it. See docs/WORKPLANE.md.
 #include "command.h"
 #include "exit_codes.h"
+#include "locate_options.h"
 
 #include "camruler/detect/yolo_detector.h"
 #include "camruler/detect/yolo_segmenter.h"
@@ -27,15 +27,6 @@ namespace camruler::app {
 namespace {
 
 constexpr const char* kMe = "camruler locate: ";
-
-struct LocateArgs {
-  std::string image, plane_file, background, board, calib, model, seg_model, json, annotate;
-  double square_mm = 0;
-  float conf = 0.25f;
-  int k = 0;
-  std::string anchor = "half";
-  bool no_cuboid = false, keep_shadows = false;
-};
 
 // The models named on the command line, loaded once.
 struct Models {
@@ -195,33 +186,7 @@ int run_locate(const LocateArgs& a) {
 
 RunFn setup_locate(CLI::App& sub) {
   auto args = std::make_shared<LocateArgs>();
-  sub.add_option("image", args->image, "Photo of the work plane with objects on it")->required();
-  sub.add_option("--plane", args->plane_file, "Plane calibration from `camruler plane calibrate`");
-  sub.add_option("--background", args->background,
-                 "Photo of the same cell without the objects (same camera, same place): objects "
-                 "are found anywhere on the plane as what differs from it");
-  sub.add_option("--board", args->board,
-                 "Inner corners COLSxROWS: calibrate from this photo (board must be visible)");
-  sub.add_option("--square", args->square_mm, "Square size in mm (with --board)");
-  sub.add_option("--calib", args->calib,
-                 "Camera intrinsics from `camruler calibrate` (with --board)");
-  sub.add_option("--model", args->model,
-                 "YOLO ONNX model: find objects with it instead of by board difference");
-  sub.add_option("--seg-model", args->seg_model,
-                 "YOLOv8-seg ONNX model with two classes (top face, sides): objects and faces "
-                 "from its masks");
-  sub.add_option("--conf", args->conf, "Detector confidence threshold (default 0.25)");
-  sub.add_option("--json", args->json, "Write the report as JSON (schema camruler.locate/1)");
-  sub.add_option("--annotate", args->annotate,
-                 "Write the photo with faces, E_u, E_l, V_ul and centres drawn");
-  sub.add_option(
-      "--k", args->k,
-      "Algorithm 2's candidate count (default 0: all of E_l; the paper: a neighbourhood)");
-  sub.add_option("--anchor", args->anchor,
-                 "half (silhouette centre + V_ul/2, default) or top (top face + V_ul)");
-  sub.add_flag("--no-cuboid", args->no_cuboid, "Skip the cuboid fit");
-  sub.add_flag("--keep-shadows", args->keep_shadows,
-               "Count cast shadows on the board as part of the objects (no shadow model)");
+  add_locate_options(sub, *args);
   return [args] { return run_locate(*args); };
 }
 

@@ -3,6 +3,7 @@
 // MOT text (frame,id,x,y,w,h,score,-1,-1,-1) and optionally an annotated video.
 #include "command.h"
 #include "exit_codes.h"
+#include "track_options.h"
 
 #include "camruler/detect/yolo_detector.h"
 #include "camruler/io/mot_io.h"
@@ -22,18 +23,6 @@
 
 namespace camruler::app {
 namespace {
-
-struct TrackArgs {
-  std::string video_positional, video;
-  std::string model;
-  std::string detections;
-  std::string tracker = "botsort";
-  std::string output = "-";
-  std::string annotated;
-  double fps = 0;
-  float conf = 0.1f;  // detector threshold: low enough to feed ByteTrack's second association
-  int imgsz = 0;
-};
 
 int run_track(const TrackArgs& a) {
   std::string video = a.video.empty() ? a.video_positional : a.video;
@@ -174,24 +163,7 @@ int run_track(const TrackArgs& a) {
 
 RunFn setup_track(CLI::App& sub) {
   auto a = std::make_shared<TrackArgs>();
-  sub.add_option("VIDEO", a->video_positional,
-                 "Video file (frames for --model, for BoT-SORT's "
-                 "camera-motion compensation, for --annotated)");
-  sub.add_option("--video", a->video, "Same as VIDEO");
-  sub.add_option("--model", a->model, "YOLOv8/YOLO11 ONNX detect model to run on every frame");
-  sub.add_option("--detections", a->detections,
-                 "Detections as MOT text (frame,id,x,y,w,h,score,...), instead of --model");
-  sub.add_option("--tracker", a->tracker,
-                 "bytetrack, botsort (default) or an Ultralytics tracker YAML file");
-  sub.add_option("--output,-o", a->output, "MOT text output file ('-': standard output)");
-  sub.add_option("--annotated", a->annotated, "Write the video with the tracks drawn (.avi/.mp4)");
-  sub.add_option("--fps", a->fps,
-                 "Frame rate (default: the video's, else 30); scales "
-                 "track_buffer")
-      ->check(CLI::Range(0.1, 1000.0));
-  sub.add_option("--conf", a->conf, "Detector confidence threshold (--model)")
-      ->check(CLI::Range(0.0, 1.0));
-  sub.add_option("--imgsz", a->imgsz, "Detector input size, multiple of 32 (--model)");
+  add_track_options(sub, *a);
   return [a] { return run_track(*a); };
 }
 
