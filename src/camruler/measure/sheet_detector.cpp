@@ -31,10 +31,11 @@ constexpr double kOtherSheetMinLuma = 0.6;
 constexpr double kOtherSheetMaxColourDifference = 0.06;
 
 // The coarse hypotheses of all searches, best prior first, without near-duplicates.
-std::vector<QuadCandidate> coarse_candidates(const cv::Mat& small, double to_full, double aspect) {
+std::vector<QuadCandidate> coarse_candidates(const cv::Mat& small, double to_full) {
   std::vector<QuadCandidate> all = bright_region_candidates(small, to_full);
   for (auto& c : edge_region_candidates(small, to_full)) all.push_back(c);
-  for (auto& c : line_candidates(small, to_full, aspect)) all.push_back(c);
+  // By their sides alone: the outlines of a sheet in plain view.
+  for (auto& c : line_candidates(small, to_full, 0.0)) all.push_back(c);
   std::stable_sort(all.begin(), all.end(), [](const QuadCandidate& a, const QuadCandidate& b) {
     return a.prior > b.prior;
   });
@@ -48,6 +49,21 @@ std::vector<QuadCandidate> coarse_candidates(const cv::Mat& small, double to_ful
     if (!duplicate) kept.push_back(c);
   }
   return kept;
+}
+
+// Line hypotheses from half the coarse scale that are not already among `known`.
+std::vector<QuadCandidate> coarser_line_candidates(const cv::Mat& small, double to_full,
+                                                   double aspect,
+                                                   const std::vector<QuadCandidate>& known) {
+  std::vector<QuadCandidate> out;
+  for (const QuadCandidate& c : line_candidates(small, to_full, aspect, 0.5)) {
+    const double tolerance = 0.01 * quad_diagonal(c.quad);
+    const bool duplicate = std::any_of(known.begin(), known.end(), [&](const QuadCandidate& k) {
+      return max_corner_distance(c.quad, k.quad) < tolerance;
+    });
+    if (!duplicate) out.push_back(c);
+  }
+  return out;
 }
 
 // What the inside of a quad looks like, over a grid clear of its sides: the median chroma
@@ -270,8 +286,7 @@ SheetReport detect_sheet(const cv::Mat& bgr, const SheetDetectorOptions& options
   gray = smooth_against_noise(gray, noise, 1.0);
   if (const double sigma = noise_blur_sigma(noise, scale); sigma > 0)
     cv::GaussianBlur(small, small, cv::Size(0, 0), sigma);
-  const std::vector<QuadCandidate> candidates =
-      coarse_candidates(small, 1.0 / scale, options.reference.aspect());
+  std::vector<QuadCandidate> candidates = coarse_candidates(small, 1.0 / scale);
   const double search = std::max(6.0, 4.0 / scale);
   std::vector<CandidateFit> fits;
   bool any_confident = false;
@@ -279,6 +294,16 @@ SheetReport detect_sheet(const cv::Mat& bgr, const SheetDetectorOptions& options
     fits.push_back(evaluate_candidate(gray, bgr, c, options.reference, search, blur_sigma));
     any_confident |= fits.back().det && fits.back().det->confidence >= options.min_confidence;
   }
+  // Only when no hypothesis is sure: lines at half the scale, where a faint edge on a finely
+  // textured table or one broken by shadows and objects stands out (a sheet in plain view needs
+  // none, and the coarser lines add outlines over textured table that could rival it).
+  if (!any_confident)
+    for (const QuadCandidate& c :
+         coarser_line_candidates(small, 1.0 / scale, options.reference.aspect(), candidates)) {
+      candidates.push_back(c);
+      fits.push_back(evaluate_candidate(gray, bgr, c, options.reference, search, blur_sigma));
+      any_confident |= fits.back().det && fits.back().det->confidence >= options.min_confidence;
+    }
   // Only when no hypothesis is sure: a side may be under an object (the completion costs more
   // than the fit, and a sheet in plain view needs none).
   if (!any_confident)

@@ -230,7 +230,7 @@ std::vector<Scored> scored_quads(const ScaleLines& s, double aspect) {
       }
       if (worst <= 0.15) continue;
       // A shape no camera sees as the reference is no sheet, however clean its sides.
-      const double plausibility = shape_plausibility(q, aspect, size);
+      const double plausibility = aspect > 0 ? shape_plausibility(q, aspect, size) : 1.0;
       if (plausibility < kMinPlausibility) continue;
       scored.push_back({q, std::pow(product, 0.25) * plausibility});
     }
@@ -242,31 +242,21 @@ std::vector<Scored> scored_quads(const ScaleLines& s, double aspect) {
 }  // namespace
 
 std::vector<QuadCandidate> line_candidates(const cv::Mat& small_bgr, double to_full, double aspect,
-                                           int max_candidates) {
-  // Two scales: at the finer one the sides are located best; at the coarser one a faint edge on
-  // a finely textured table (speckled stone, grain) stands out of the texture, which averages
-  // away, and an edge broken by speckles comes as one segment.
+                                           double downscale, int max_candidates) {
   std::vector<QuadCandidate> out;
-  for (const double downscale : {1.0, 0.5}) {
-    const ScaleLines lines = lines_at_scale(small_bgr, downscale);
-    int taken = 0;
-    for (const Scored& s : scored_quads(lines, aspect)) {
-      if (taken >= max_candidates) break;
-      QuadCandidate c;
-      for (int k = 0; k < 4; ++k) c.quad[k] = s.quad[k] * (to_full / downscale);
-      const double tolerance = 0.02 * quad_diagonal(c.quad);
-      const bool duplicate = std::any_of(out.begin(), out.end(), [&](const QuadCandidate& o) {
-        return max_corner_distance(c.quad, o.quad) < tolerance;
-      });
-      if (duplicate) continue;
-      c.prior = s.score;
-      out.push_back(c);
-      ++taken;
-    }
+  const ScaleLines lines = lines_at_scale(small_bgr, downscale);
+  for (const Scored& s : scored_quads(lines, aspect)) {
+    if (int(out.size()) >= max_candidates) break;
+    QuadCandidate c;
+    for (int k = 0; k < 4; ++k) c.quad[k] = s.quad[k] * (to_full / downscale);
+    const double tolerance = 0.02 * quad_diagonal(c.quad);
+    const bool duplicate = std::any_of(out.begin(), out.end(), [&](const QuadCandidate& o) {
+      return max_corner_distance(c.quad, o.quad) < tolerance;
+    });
+    if (duplicate) continue;
+    c.prior = s.score;
+    out.push_back(c);
   }
-  std::stable_sort(out.begin(), out.end(), [](const QuadCandidate& a, const QuadCandidate& b) {
-    return a.prior > b.prior;
-  });
   return out;
 }
 
