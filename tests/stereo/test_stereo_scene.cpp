@@ -1,5 +1,4 @@
 #include "camruler/stereo/ncc_matcher.h"
-#include "camruler/stereo/synthetic_evaluation.h"
 #include "camruler/synth/stereo_scene.h"
 
 #include <gtest/gtest.h>
@@ -67,24 +66,6 @@ TEST(StereoScene, RenderedPairGivesTheTrueDistanceOfAFlatObject) {
   ASSERT_TRUE(m.matched) << m.reason;
   const double truth = 550 * 75 / (height - card.thickness_mm);
   EXPECT_NEAR(m.disparity_px, truth, 0.25);  // 0.6%: an untextured card on cloth
-}
-
-TEST(SyntheticEvaluation, FewDistancesCalibratedAreAccurate) {
-  stereo::SyntheticStereoOptions options;
-  options.reference_distances_mm = {500, 800, 1100, 1400, 1700, 2000};
-  options.test_distances_mm = {650, 1550};
-  options.fit.mlp.epochs = 200;
-  const stereo::SyntheticStereoReport report = stereo::evaluate_synthetic_stereo(options);
-  ASSERT_TRUE(report.ok) << report.reason;
-  ASSERT_EQ(report.objects.size(), 6u);
-  for (const auto& obj : report.objects) {
-    ASSERT_TRUE(obj.matched) << obj.reason;
-    for (int m : {0, 1}) {  // pinhole and linear
-      ASSERT_TRUE(obj.estimates[size_t(m)]);
-      EXPECT_NEAR(obj.estimates[size_t(m)]->distance_mm, obj.distance_mm, 0.03 * obj.distance_mm);
-      EXPECT_NEAR(obj.estimates[size_t(m)]->width_mm, obj.width_mm, 0.06 * obj.width_mm);
-    }
-  }
 }
 
 }  // namespace

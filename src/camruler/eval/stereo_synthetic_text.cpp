@@ -14,13 +14,13 @@ constexpr const char* kModelNames[] = {"pinhole", "linear", "mlp"};
 
 }  // namespace
 
-std::string synthetic_stereo_text(const stereo::SyntheticStereoReport& r) {
+std::string synthetic_stereo_text(const SyntheticStereoReport& r) {
   if (!r.ok) return "failed: " + r.reason + "\n";
   std::string text = "mlp training loss (MSE on standardised log outputs) " +
                      fixed_decimals(r.mlp.final_loss, 5) + " after " +
                      std::to_string(r.mlp.loss_per_epoch.size()) + " epochs\n";
   text += "distance_cm  objects  distance error % (pinhole  linear  mlp)\n";
-  std::map<int, std::vector<const stereo::SyntheticObjectResult*>> by_distance;
+  std::map<int, std::vector<const SyntheticObjectResult*>> by_distance;
   for (const auto& obj : r.objects)
     by_distance[int(std::lround(obj.distance_mm / 10))].push_back(&obj);
   std::array<std::array<std::vector<double>, 3>, 3> acc;  // model, quantity
@@ -64,11 +64,11 @@ std::string synthetic_stereo_tables(uint64_t seed, stereo::MatchMethod method, i
           "across the image at 50, 60, ..., 200 cm; exact boxes, NCC method ") +
       stereo::match_method_name(method) + "\n";
   for (bool calibrated : {true, false}) {
-    stereo::SyntheticStereoOptions options;
+    SyntheticStereoOptions options;
     options.calibrated = calibrated;
     options.seed = seed;
     options.match.method = method;
-    const stereo::SyntheticStereoReport r = stereo::evaluate_synthetic_stereo(options);
+    const SyntheticStereoReport r = evaluate_synthetic_stereo(options);
     text += std::string("\n") +
             (calibrated ? "calibrated (rectified with the rig's calibration)"
                         : "uncalibrated (raw frames: right camera turned ~0.4 deg, "

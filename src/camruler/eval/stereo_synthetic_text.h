@@ -1,8 +1,8 @@
-// The paper's tables on generated stereo scenes (stereo/synthetic_evaluation.h) as text: the
+// The paper's tables on generated stereo scenes (eval/stereo_synthetic_evaluation.h) as text: the
 // error per distance of each model and the mean accuracy of distance, width and height.
 #pragma once
 
-#include "camruler/stereo/synthetic_evaluation.h"
+#include "camruler/eval/stereo_synthetic_evaluation.h"
 
 #include <string>
 
@@ -10,7 +10,7 @@ namespace camruler::eval {
 
 // The tables of one rig (calibrated or not) of `camruler eval stereo --synthetic`; a report
 // that failed gives its reason.
-std::string synthetic_stereo_text(const stereo::SyntheticStereoReport& report);
+std::string synthetic_stereo_text(const SyntheticStereoReport& report);
 
 // `camruler eval stereo --synthetic`: both rigs (calibrated, then uncalibrated) evaluated with
 // this seed and matching method, their titles and tables; *failed counts the rigs that failed.

@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-namespace camruler::stereo {
+namespace camruler::eval {
 
 struct SyntheticStereoOptions {
   int width = 640, height = 480;
@@ -33,8 +33,8 @@ struct SyntheticStereoOptions {
   std::vector<double> reference_distances_mm;  // empty: 500, 650, ..., 2000
   double reference_width_mm = 200, reference_height_mm = 150;
   std::vector<double> test_distances_mm;  // empty: 500, 600, ..., 2000
-  MatchOptions match;                     // band widened automatically when uncalibrated
-  FitOptions fit;
+  stereo::MatchOptions match;             // band widened automatically when uncalibrated
+  stereo::FitOptions fit;
   uint64_t seed = 1;
 };
 
@@ -43,18 +43,18 @@ struct SyntheticObjectResult {
   bool matched = false;
   std::string reason;
   double disparity_px = 0;
-  std::array<std::optional<SizeEstimate>, 3> estimates;  // pinhole, linear, mlp
+  std::array<std::optional<stereo::SizeEstimate>, 3> estimates;  // pinhole, linear, mlp
 };
 
 struct SyntheticStereoReport {
   bool ok = false;
   std::string reason;
-  std::vector<ReferenceSample> reference;
-  FitReport linear, mlp;
-  DistanceModel pinhole;
+  std::vector<stereo::ReferenceSample> reference;
+  stereo::FitReport linear, mlp;
+  stereo::DistanceModel pinhole;
   std::vector<SyntheticObjectResult> objects;
 };
 
 SyntheticStereoReport evaluate_synthetic_stereo(const SyntheticStereoOptions& options);
 
-}  // namespace camruler::stereo
+}  // namespace camruler::eval

@@ -1,4 +1,4 @@
-#include "camruler/stereo/synthetic_evaluation.h"
+#include "camruler/eval/stereo_synthetic_evaluation.h"
 
 #include "camruler/stereo/board_calibration.h"
 #include "camruler/stereo/rectifier.h"
@@ -9,7 +9,7 @@
 
 #include <cmath>
 
-namespace camruler::stereo {
+namespace camruler::eval {
 
 namespace {
 
@@ -18,8 +18,8 @@ struct PlacedObject {
   double w_mm, h_mm;
 };
 
-StereoCalibration exact_calibration(const synth::StereoRigSpec& rig) {
-  StereoCalibration c;
+stereo::StereoCalibration exact_calibration(const synth::StereoRigSpec& rig) {
+  stereo::StereoCalibration c;
   c.image_size = cv::Size(rig.left.width, rig.left.height);
   const synth::PinholeCamera right = rig.right();
   c.left_camera_matrix = cv::Mat(rig.left.intrinsics()).clone();
@@ -32,13 +32,13 @@ StereoCalibration exact_calibration(const synth::StereoRigSpec& rig) {
   }
   c.rotation_right_from_left = cv::Mat(rig.rotation_right_from_left()).clone();
   c.translation_right_from_left = cv::Mat(rig.translation_right_from_left()).clone();
-  compute_rectification(c, 0);
+  stereo::compute_rectification(c, 0);
   return c;
 }
 
 // Bounding box of an object's outline in the left image (rectified coordinates when calib).
 cv::Rect2d left_box(const std::vector<cv::Point2d>& outline, const synth::PinholeCamera& cam,
-                    const StereoCalibration* calib, double z) {
+                    const stereo::StereoCalibration* calib, double z) {
   std::vector<cv::Point2f> pts;
   for (size_t i = 0; i < outline.size(); ++i) {
     // Dense samples along the edges: distortion bends straight edges.
@@ -66,7 +66,7 @@ SyntheticStereoReport evaluate_synthetic_stereo(const SyntheticStereoOptions& o)
     for (double z = 500; z <= 2000; z += 150) ref.push_back(z);
   if (test.empty())
     for (double z = 500; z <= 2000; z += 100) test.push_back(z);
-  MatchOptions match = o.match;
+  stereo::MatchOptions match = o.match;
   // The generated objects are untextured: their outline against the table carries the match.
   match.margin_fraction = std::max(match.margin_fraction, 0.15);
   if (!o.calibrated) match.band_px = std::max(match.band_px, o.height / 20);
@@ -80,11 +80,11 @@ SyntheticStereoReport evaluate_synthetic_stereo(const SyntheticStereoOptions& o)
   };
   // Measures the objects of one scene; returns per object (matched, disparity, box).
   struct Seen {
-    StereoMatch match;
+    stereo::StereoMatch match;
     cv::Rect2d box;
   };
   auto shoot = [&](double height_mm, const std::vector<PlacedObject>& objects, uint64_t seed,
-                   std::vector<Seen>& seen, StereoCalibration& calib_out) {
+                   std::vector<Seen>& seen, stereo::StereoCalibration& calib_out) {
     const synth::StereoRigSpec rig = make_rig(height_mm);
     synth::SceneSpec spec;
     spec.texture_seed = seed;
@@ -108,9 +108,9 @@ SyntheticStereoReport evaluate_synthetic_stereo(const SyntheticStereoOptions& o)
     }
     const synth::RenderedStereo views = synth::render_stereo(spec, rig);
     cv::Mat left = views.left, right = views.right;
-    StereoCalibration calib = exact_calibration(rig);
+    stereo::StereoCalibration calib = exact_calibration(rig);
     if (o.calibrated) {
-      Rectifier rectifier(calib);
+      stereo::Rectifier rectifier(calib);
       rectifier.rectify(views.left, views.right, left, right);
     }
     cv::Mat lg, rg;
@@ -121,12 +121,12 @@ SyntheticStereoReport evaluate_synthetic_stereo(const SyntheticStereoOptions& o)
       const double thickness = spec.flat_objects[i].thickness_mm;
       const cv::Rect2d box =
           left_box(outlines[i], rig.left, o.calibrated ? &calib : nullptr, thickness);
-      seen.push_back({match_in_right(lg, rg, box, match), box});
+      seen.push_back({stereo::match_in_right(lg, rg, box, match), box});
     }
     calib_out = calib;
   };
 
-  StereoCalibration calib;
+  stereo::StereoCalibration calib;
   std::vector<Seen> seen;
   uint64_t seed = o.seed * 1000;
   for (double z : ref) {
@@ -139,10 +139,10 @@ SyntheticStereoReport evaluate_synthetic_stereo(const SyntheticStereoOptions& o)
     report.reference.push_back({z - 0.3, seen[0].match.disparity_px, seen[0].box.width,
                                 seen[0].box.height, o.reference_width_mm, o.reference_height_mm});
   }
-  report.pinhole = o.calibrated ? DistanceModel::pinhole(calib.focal_px(), calib.baseline())
-                                : DistanceModel::pinhole(o.focal_px, o.baseline_mm);
-  report.linear = fit_model(ModelKind::kLinear, report.reference, o.fit);
-  report.mlp = fit_model(ModelKind::kMlp, report.reference, o.fit);
+  report.pinhole = o.calibrated ? stereo::DistanceModel::pinhole(calib.focal_px(), calib.baseline())
+                                : stereo::DistanceModel::pinhole(o.focal_px, o.baseline_mm);
+  report.linear = stereo::fit_model(stereo::ModelKind::kLinear, report.reference, o.fit);
+  report.mlp = stereo::fit_model(stereo::ModelKind::kMlp, report.reference, o.fit);
   if (!report.linear.ok || !report.mlp.ok) {
     report.reason = "fitting failed: " + report.linear.reason + report.mlp.reason;
     return report;
@@ -161,7 +161,8 @@ SyntheticStereoReport evaluate_synthetic_stereo(const SyntheticStereoOptions& o)
       r.reason = seen[i].match.reason;
       if (r.matched) {
         r.disparity_px = seen[i].match.disparity_px;
-        const DistanceModel* models[] = {&report.pinhole, &report.linear.model, &report.mlp.model};
+        const stereo::DistanceModel* models[] = {&report.pinhole, &report.linear.model,
+                                                 &report.mlp.model};
         for (int m = 0; m < 3; ++m)
           r.estimates[size_t(m)] =
               models[m]->estimate(r.disparity_px, seen[i].box.width, seen[i].box.height);
@@ -173,4 +174,4 @@ SyntheticStereoReport evaluate_synthetic_stereo(const SyntheticStereoOptions& o)
   return report;
 }
 
-}  // namespace camruler::stereo
+}  // namespace camruler::eval
