@@ -104,7 +104,8 @@ RunFn setup_eval_measure(CLI::App& sub) {
   sub.add_option("--kind", args->kind,
                  "Generated scenes: default, wide (light tables, coloured light, glare, ID "
                  "cards, pale objects, cylinders, touching objects, coins) or solid (boxes, "
-                 "standing and lying cylinders of many sizes; docs/SYNTH.md)");
+                 "standing and lying cylinders of many sizes) or sheet (hard sheet conditions: "
+                 "shadow over a side, cans over two corners, grain; docs/SYNTH.md)");
   sub.add_option("--jobs,-j", args->jobs, "Scenes evaluated in parallel (default 2)");
   sub.add_flag("--per-scene", args->per_scene, "Print one line per scene and per true object");
   sub.add_flag("--verbose,-v", args->verbose, "Print every matched object");
@@ -136,7 +137,7 @@ RunFn setup_eval_measure(CLI::App& sub) {
     }
     const auto kind = synth::parse_scene_kind(args->kind);
     if (!kind) {
-      std::cerr << "camruler eval measure: --kind must be default, wide or solid.\n";
+      std::cerr << "camruler eval measure: --kind must be default, wide, solid or sheet.\n";
       return kExitUsage;
     }
     synth::RandomSceneOptions generate;

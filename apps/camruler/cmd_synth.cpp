@@ -93,7 +93,7 @@ int run_synth(const SynthArgs& a) {
   options.allow_light_table = a.light_table;
   const auto kind = synth::parse_scene_kind(a.kind);
   if (!kind) {
-    std::cerr << "camruler synth: --kind must be default, wide or solid.\n";
+    std::cerr << "camruler synth: --kind must be default, wide, solid or sheet.\n";
     return kExitUsage;
   }
 
@@ -152,7 +152,8 @@ RunFn setup_synth(CLI::App& sub) {
                  "default, or wide: light and textured tables, coloured light, glare, ID cards, "
                  "pale objects, boxes and cylinders, touching objects, similar coins, objects "
                  "across an edge or a corner; or solid: boxes, standing and lying cylinders "
-                 "of many sizes (docs/SYNTH.md)")
+                 "of many sizes; or sheet: hard sheet conditions (a shadow over a side, cans over two "
+                 "corners, an object over a corner and a side, high-ISO grain) (docs/SYNTH.md)")
       ->capture_default_str();
   return [a] { return run_synth(*a); };
 }
