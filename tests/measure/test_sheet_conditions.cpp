@@ -36,7 +36,8 @@ ConditionScore score(synth::SheetCondition condition, double tilt_min, double ti
     const SheetReport report = detect_sheet(scene.bgr, SheetDetectorOptions{});
     ++s.scenes;
     if (!report.sheet) {
-      s.failures += " " + std::to_string(seed);
+      s.failures += ' ';
+      s.failures += std::to_string(seed);
       continue;
     }
     const auto& truth = scene.truth.sheet_corners_in_image.front();
@@ -44,7 +45,9 @@ ConditionScore score(synth::SheetCondition condition, double tilt_min, double ti
     const double off = max_corner_distance(t, report.sheet->corners_in_image);
     if (off > kWrongCorner * quad_diagonal(t)) {
       ++s.wrong;
-      s.failures += " " + std::to_string(seed) + "(wrong)";
+      s.failures += ' ';
+      s.failures += std::to_string(seed);
+      s.failures += "(wrong)";
     } else {
       ++s.found;
     }

@@ -48,8 +48,15 @@ TEST(AdmitReceivedRequest, RefusesAsTheEdgeDoes) {
       411);
 }
 
+ServerOptions loopback_options() {
+  ServerOptions options;
+  options.host = "127.0.0.1";
+  options.port = 8080;
+  return options;
+}
+
 TEST(AnswerInMemory, AnswersTheRoutesWithoutASocket) {
-  WebServer server({.host = "127.0.0.1", .port = 8080}, {});
+  WebServer server(loopback_options(), {});
   const std::string health =
       server.answer_in_memory("GET /api/health HTTP/1.1\r\n" + kHost + "\r\n");
   EXPECT_EQ(health.rfind("HTTP/1.1 200 ", 0), 0u) << health;
@@ -63,9 +70,14 @@ TEST(ServerFuzzInputs, EveryKeptInputGetsADocumentedAnswer) {
   const std::set<int> documented = {200, 206, 400, 403, 404, 405, 408, 411, 413,
                                     414, 415, 416, 417, 422, 431, 501, 503, 505};
   // Small decode limits keep the replay fast: the pipeline runs on what fits, the rest is a 413.
-  WebServer server({.host = "127.0.0.1", .port = 8080},
-                   {.measure = make_measure_handler({.max_megapixels = 0.05}),
-                    .locate = make_locate_handler({.max_megapixels = 0.05})});
+  MeasureServiceOptions measure;
+  measure.max_megapixels = 0.05;
+  LocateServiceOptions locate;
+  locate.max_megapixels = 0.05;
+  ServerHandlers handlers;
+  handlers.measure = make_measure_handler(measure);
+  handlers.locate = make_locate_handler(locate);
+  WebServer server(loopback_options(), handlers);
   const auto inputs = camruler::fuzz_replay::fuzz_inputs("server");
   ASSERT_FALSE(inputs.empty());
   for (const auto& input : inputs) {

@@ -15,8 +15,9 @@ void draw_tracks(cv::Mat& frame, const std::vector<TrackedObject>& objects) {
   for (const TrackedObject& o : objects) {
     const cv::Scalar color = track_color(o.track_id);
     cv::rectangle(frame, cv::Rect(o.box_in_image), color, 2);
-    const std::string label =
-        "#" + std::to_string(o.track_id) + (o.class_name.empty() ? "" : " " + o.class_name);
+    std::string label = "#";
+    label += std::to_string(o.track_id);
+    if (!o.class_name.empty()) label += " " + o.class_name;
     cv::putText(frame, label,
                 cv::Point(int(o.box_in_image.x), std::max(12, int(o.box_in_image.y) - 4)),
                 cv::FONT_HERSHEY_SIMPLEX, 0.5, color, 1, cv::LINE_AA);
